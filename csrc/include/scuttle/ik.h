@@ -1,0 +1,44 @@
+/* Scuttle inverse kinematics: damped least squares on a leg's hinge chain, within joint limits. */
+#ifndef SCUTTLE_IK_H
+#define SCUTTLE_IK_H
+
+#include "scuttle/base.h"
+#include "scuttle/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Solver settings; defaults from sc_default_ik_def(). */
+typedef struct sc_ik_def {
+    int max_iterations; /* per solve, default 24 */
+    double tolerance;   /* stop when the foot is this close to the target, as a fraction of leg length */
+    double damping;     /* lambda of damped least squares, as a fraction of leg length */
+    double rest_pull;   /* null-space pull toward the rest pose per iteration, 0..1 */
+} sc_ik_def;
+
+/** Returns the default IK settings. */
+sc_ik_def sc_default_ik_def(void);
+
+/** Outcome of one solve. */
+typedef struct sc_ik_result {
+    double error;    /* distance from end effector to target, metres */
+    int iterations;
+    int at_limit;    /* number of joints held at a limit */
+} sc_ik_result;
+
+/** Solves leg so its end effector reaches target; parent_* is the world transform of the coxa's
+    parent bone; angles[joint_count] (radians relative to rest) are the warm start and the answer. */
+sc_status sc_ik_solve_leg(const sc_model *model, int leg, const sc_vec3 *parent_position,
+                          const sc_quat *parent_rotation, double scale, const sc_vec3 *target,
+                          const sc_ik_def *def, double *angles, sc_ik_result *out);
+
+/** End effector world position of leg for angles (radians relative to rest). */
+sc_vec3 sc_ik_leg_end(const sc_model *model, int leg, const sc_vec3 *parent_position,
+                      const sc_quat *parent_rotation, double scale, const double *angles);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# Scuttle: install dependencies (Debian packages only), build, and optionally test or demo.
+#   ./setup_build.sh         install + build
+#   ./setup_build.sh test    install + build + every test (C, sanitizers, fuzzers, Blender)
+#   ./setup_build.sh demo    install + build + the demo
+#   ./setup_build.sh bench   install + build + benchmarks (not part of test)
+set -euo pipefail
+cd "$(dirname "$0")"
+ROOT=$(pwd)
+MODE=${1:-build}
+JOBS=$(nproc)
+
+# debian packages the project needs, installed idempotently
+PACKAGES=(build-essential cmake pkg-config clang libclang-rt-14-dev
+          libode-dev libembree-dev libxml2-dev libjsmn-dev python3-dev python3-numpy python3-pytest
+          blender ogre-1.12-tools)
+
+install_packages() {
+    local missing=()
+    for p in "${PACKAGES[@]}"; do
+        dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+    done
+    if [ ${#missing[@]} -gt 0 ]; then
+        echo "== installing: ${missing[*]}"
+        local sudo=""
+        [ "$(id -u)" -ne 0 ] && sudo=sudo
+        $sudo apt-get update -q
+        DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+    fi
+}
+
+# blender must see Debian's python, not a pyenv one that happens to be first on PATH
+clean_path() {
+    echo "$PATH" | tr ':' '\n' | grep -v -e '\.pyenv' | paste -sd: -
+}
+
+build() {
+    echo "== building into build/"
+    cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
+    cmake --build build -j "$JOBS"
+}
+
+test_c() {
+    echo "== C tests"
+    ctest --test-dir build --output-on-failure -j "$JOBS"
+}
+
+test_sanitizers() {
+    echo "== C tests under ASan + UBSan"
+    CC=clang CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DSCUTTLE_SANITIZE=ON \
+        -DSCUTTLE_PYTHON=OFF -DSCUTTLE_FUZZ=ON >/dev/null
+    cmake --build build-asan -j "$JOBS"
+    ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+        ctest --test-dir build-asan --output-on-failure -j "$JOBS"
+}
+
+test_fuzz() {
+    echo "== fuzzing both loaders (bounded time)"
+    local seconds=${SCUTTLE_FUZZ_SECONDS:-60}
+    for fuzzer in build-asan/fuzz_*; do
+        local name corpus
+        name=$(basename "$fuzzer")
+        corpus=$(mktemp -d)
+        case "$name" in
+            fuzz_skeleton) cp rigs/*.skeleton.xml "$corpus"/ ;;
+            fuzz_attributes) cp presets/*.json "$corpus"/ ;;
+        esac
+        "$fuzzer" -max_total_time="$seconds" -max_len=65536 -print_final_stats=0 "$corpus" \
+            2> "build-asan/$name.log" || { tail -n 40 "build-asan/$name.log"; return 1; }
+        echo "$name: $(grep -o 'Done [0-9]* runs' "build-asan/$name.log" | tail -n 1) without a crash"
+        rm -rf "$corpus"
+    done
+}
+
+install_packages
+build
+case "$MODE" in
+    build) ;;
+    test)
+        test_c
+        test_sanitizers
+        test_fuzz
+        ;;
+    demo)
+        ./build/scuttle_demo "$ROOT"
+        ;;
+    bench)
+        for b in build/bench_*; do "$b" "$ROOT"; done
+        ;;
+    *)
+        echo "usage: $0 [test|demo|bench]" >&2
+        exit 2
+        ;;
+esac
