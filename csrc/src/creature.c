@@ -1,0 +1,398 @@
+/* Gait generator (paper §5): stepping, strides, anchoring, body regulators and the pose via IK. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "creature.h"
+#include "error.h"
+#include "scuttle/ik.h"
+#include "vecmath.h"
+
+/* elevation regulator: natural frequency (Hz at scale 1) and damping ratio */
+#define ELEVATION_HZ 4.0
+#define ELEVATION_ZETA 0.9
+/* push regulator: time constant (s at scale 1) of the velocity tracking */
+#define PUSH_TAU 0.12
+/* a leg is stretched past this share of its reach (limb integrity) */
+#define STRETCH_LIMIT 0.92
+
+double sc_creature_random(sc_creature *c)
+{
+    /* xorshift64*: deterministic per seed */
+    uint64_t x = c->rng;
+    x ^= x >> 12;
+    x ^= x << 25;
+    x ^= x >> 27;
+    c->rng = x;
+    return (double)((x * 0x2545F4914F6CDD1DULL) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+void sc_creature_body(const sc_creature *c, const sc_creature_env *env, sc_vec3 *position,
+                      sc_quat *rotation)
+{
+    *position = sc_physics_position(env->physics, c->body);
+    *rotation = sc_physics_rotation(env->physics, c->body);
+}
+
+/* where the foot is: the bottom of the target-node sphere, toward the surface */
+static sc_vec3 foot_of(const sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 up)
+{
+    const sc_leg_sim *sim = &c->legs[leg];
+    if (sim->state == SC_LEG_STANCE)
+        return sim->contact;
+    return v3_madd(sc_physics_position(env->physics, sim->body), up, -c->foot_radius);
+}
+
+static void anchor(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 point,
+                   sc_vec3 normal)
+{
+    sc_leg_sim *sim = &c->legs[leg];
+    sim->state = SC_LEG_STANCE;
+    sim->contact = point;
+    sim->normal = normal;
+    sim->pending = 0;
+    sim->search_probe = 0;
+    sc_physics_set_position(env->physics, sim->body, v3_madd(point, normal, c->foot_radius));
+    sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
+    sc_physics_set_kinematic(env->physics, sim->body, 1);
+}
+
+sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creature_def *def,
+                           const sc_creature_env *env, char *err, size_t err_len)
+{
+    const sc_attributes *a = &model->attributes;
+    memset(c, 0, sizeof *c);
+    if (!(def->scale > 0) || !isfinite(def->scale))
+        return sc_fail(SC_ERR_INVALID, err, err_len, "creature scale must be > 0");
+    if (!v3_finite(def->position) || !isfinite(def->heading_deg))
+        return sc_fail(SC_ERR_INVALID, err, err_len, "creature position and heading must be finite");
+    c->model = model;
+    c->scale = def->scale;
+    c->time_scale = sqrt(def->scale);
+    c->rng = def->seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL;
+    if (c->rng == 0)
+        c->rng = 1;
+    c->mass = a->body_mass * def->scale * def->scale * def->scale;
+    sc_status st = sc_gait_table_make(a->gait, a->leg_count, &c->gait, err, err_len);
+    if (st != SC_OK)
+        return st;
+    c->bone_rotations = malloc(sizeof(double) * 4 * (size_t)model->skeleton.bone_count);
+    if (!c->bone_rotations)
+        return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory adding a creature");
+    for (int b = 0; b < model->skeleton.bone_count; b++) {
+        double *q = c->bone_rotations + 4 * b;
+        q[0] = 1, q[1] = q[2] = q[3] = 0;
+    }
+
+    /* stand on the surface nearest the start point, up along its normal */
+    sc_vec3 point, up;
+    if (!sc_query_nearest(env->query, def->position, 1e6, &point, &up)) {
+        sc_creature_release(c);
+        return sc_fail(SC_ERR_INVALID, err, err_len, "no surface to stand on near (%g, %g, %g)",
+                       def->position.x, def->position.y, def->position.z);
+    }
+    sc_vec3 reference = fabs(up.x) > 0.999 ? v3(0, 1, 0) : v3(1, 0, 0);
+    sc_vec3 x0 = v3_norm(v3_reject(reference, up));
+    sc_vec3 y0 = v3_cross(up, x0);
+    double h = def->heading_deg * SC_PI / 180.0;
+    sc_vec3 forward = v3_add(v3_scale(x0, cos(h)), v3_scale(y0, sin(h)));
+    sc_quat rotation = quat_from_axes(forward, v3_cross(up, forward), up);
+    sc_vec3 position = v3_madd(point, up, a->init_elev * c->scale);
+    c->target_up = up;
+    c->heading = forward;
+
+    /* body: a box hull around the body bones, scaled */
+    sc_vec3 lo = v3_scale(model->hull[0], c->scale), hi = v3_scale(model->hull[7], c->scale);
+    c->body = sc_physics_add_hull_body(env->physics, c->mass, lo, hi, position, rotation);
+    double mean_length = 0;
+    for (int i = 0; i < model->leg_count; i++)
+        mean_length += model->legs[i].info.length / model->leg_count;
+    c->foot_radius = 0.02 * mean_length * c->scale;
+
+    /* feet: each on the surface below its rest place, or searching */
+    for (int i = 0; i < model->leg_count; i++) {
+        sc_leg_sim *sim = &c->legs[i];
+        sc_vec3 rest = v3_add(position, quat_rotate(rotation, v3_scale(model->legs[i].rest_foot_body,
+                                                                      c->scale)));
+        double length = model->legs[i].info.length * c->scale;
+        sim->body = sc_physics_add_sphere_body(env->physics, 0.01 * c->mass, c->foot_radius, rest);
+        if (c->body < 0 || sim->body < 0) {
+            sc_creature_release(c);
+            return sc_fail(SC_ERR_INVALID, err, err_len, "world is full: raise max_creatures");
+        }
+        double t;
+        sc_vec3 normal, hit;
+        sc_vec3 from = v3_madd(rest, up, length);
+        if (sc_query_raycast(env->query, from, v3_scale(up, -1), 2.0 * length, &t, &normal)) {
+            anchor(c, env, i, v3_madd(from, up, -t), normal);
+        } else if (sc_query_nearest(env->query, rest, length, &hit, &normal)) {
+            anchor(c, env, i, hit, normal);
+        } else {
+            sim->state = SC_LEG_SEARCH;
+            sim->contact = rest;
+            sim->normal = up;
+        }
+        sim->previous = sc_physics_position(env->physics, sim->body);
+    }
+    return SC_OK;
+}
+
+void sc_creature_release(sc_creature *c)
+{
+    free(c->bone_rotations);
+    c->bone_rotations = NULL;
+}
+
+static int anchored_count(const sc_creature *c)
+{
+    int n = 0;
+    for (int i = 0; i < c->model->leg_count; i++)
+        n += c->legs[i].state == SC_LEG_STANCE;
+    return n;
+}
+
+/* a neighbour on the same side (or the opposite leg of the pair) already swinging */
+static int neighbour_swinging(const sc_creature *c, int leg)
+{
+    int per_side = c->model->leg_count / 2;
+    int side = leg / per_side, rank = leg % per_side;
+    for (int d = -1; d <= 1; d += 2) {
+        int r = rank + d;
+        if (r >= 0 && r < per_side && c->legs[side * per_side + r].state != SC_LEG_STANCE)
+            return 1;
+    }
+    return c->legs[(1 - side) * per_side + rank].state != SC_LEG_STANCE;
+}
+
+/* starts a stride of leg toward where its foot should land (paper §5.2-5.3) */
+static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 position,
+                         sc_quat rotation, double duration)
+{
+    const sc_model_leg *ml = &c->model->legs[leg];
+    const sc_leg_attr *la = &c->model->attributes.legs[leg];
+    sc_leg_sim *sim = &c->legs[leg];
+    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    double swing = 0.5 * duration;
+    double cycle = swing / (1.0 - c->gait.duty_factor);
+    double stance = cycle - swing;
+    sc_vec3 v = c->desired_velocity;
+    /* land ahead of the rest place by half a stance, where the body will be at touch-down */
+    sc_vec3 body_then = v3_madd(position, v, swing);
+    sc_vec3 rest = v3_add(body_then, quat_rotate(rotation, v3_scale(ml->rest_foot_body, c->scale)));
+    sc_vec3 landing = v3_madd(rest, v, 0.5 * stance);
+    sc_vec3 origin = sc_physics_position(env->physics, sim->body);
+    sc_vec3 step = v3_reject(v3_sub(v3_madd(landing, up, c->foot_radius), origin), up);
+    double length = v3_len(step);
+    double jitter = 0.92 + 0.16 * sc_creature_random(c);
+    double longest = la->max_stride * c->scale * jitter;
+    sim->direction = v3_norm_or(step, quat_rotate(rotation, v3(1, 0, 0)));
+    sim->length = length < longest ? length : longest;
+    sim->height = la->max_height * c->scale * (0.85 + 0.3 * sc_creature_random(c));
+    sim->origin = origin;
+    sim->duration = duration * (0.95 + 0.1 * sc_creature_random(c));
+    sim->elapsed = 0;
+    sim->path = sc_stride_ellipse();
+    sim->state = SC_LEG_SWING;
+    sim->pending = 0;
+    sim->search_probe = 0;
+    sc_physics_set_kinematic(env->physics, sim->body, 0);
+}
+
+/* the target node's place on its path at phase, with the body's current up (vUnitY) */
+static sc_vec3 path_point(const sc_leg_sim *sim, double phase, sc_vec3 up)
+{
+    double x, y;
+    sc_stride_eval(&sim->path, phase, &x, &y);
+    return v3_add(sim->origin, v3_add(v3_scale(sim->direction, x * sim->length),
+                                      v3_scale(up, y * sim->height)));
+}
+
+void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
+{
+    const sc_model *m = c->model;
+    const sc_attributes *a = &m->attributes;
+    int n = m->leg_count;
+    sc_vec3 position, velocity, omega;
+    sc_quat rotation;
+    sc_creature_body(c, env, &position, &rotation);
+    velocity = sc_physics_velocity(env->physics, c->body);
+    omega = sc_physics_angular_velocity(env->physics, c->body);
+    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+
+    /* behaviour: the requested velocity, and the heading the orientation module yaws to */
+    c->desired_velocity = sc_steer_desired_velocity(c, position, rotation);
+    double speed = v3_len(c->desired_velocity);
+    if (speed > 1e-6)
+        c->heading = v3_scale(c->desired_velocity, 1.0 / speed);
+
+    /* gait clock: step duration follows speed; each leg is due when the clock passes its offset */
+    double shortest_stride = 1e30;
+    for (int i = 0; i < n; i++)
+        shortest_stride = fmin(shortest_stride, a->legs[i].max_stride * c->scale);
+    c->step_duration = sc_gait_step_duration(a->init_duration * c->time_scale,
+                                             a->max_speed * c->scale / c->time_scale,
+                                             shortest_stride, c->gait.duty_factor, speed);
+    int walking = speed > 0.02 * a->max_speed * c->scale / c->time_scale;
+    if (walking) {
+        double cycle = 0.5 * c->step_duration / (1.0 - c->gait.duty_factor);
+        double before = c->gait_clock;
+        double after = before + dt / cycle;
+        for (int i = 0; i < n; i++) {
+            double offset = c->gait.offset[i];
+            if ((offset > before && offset <= after) || (offset + 1.0 > before && offset + 1.0 <= after))
+                c->legs[i].pending = 1;
+        }
+        c->gait_clock = after - floor(after);
+    }
+    for (int i = 0; i < n; i++) {
+        sc_leg_sim *sim = &c->legs[i];
+        /* stance reflex: stretched legs, and idle legs far from their rest place, step */
+        if (sim->state == SC_LEG_STANCE &&
+            ((sim->flags & SC_FLAG_STRETCHED) || (!walking && sc_reflex_stance(c, i, position, rotation))))
+            sim->pending = 1;
+        /* a leg lifts only if at least half stay anchored and no neighbour is in the air */
+        if (sim->pending && sim->state == SC_LEG_STANCE && (anchored_count(c) - 1) * 2 >= n &&
+            !neighbour_swinging(c, i))
+            start_stride(c, env, i, position, rotation,
+                         walking ? c->step_duration : a->init_duration * c->time_scale);
+    }
+
+    /* stride module: drive each swinging target node along its path */
+    int swinging = 0;
+    for (int i = 0; i < n; i++) {
+        sc_leg_sim *sim = &c->legs[i];
+        sim->previous = sc_physics_position(env->physics, sim->body);
+        if (sim->state != SC_LEG_SWING)
+            continue;
+        swinging++;
+        double next = (sim->elapsed + dt) / sim->duration;
+        sc_vec3 goal = path_point(sim, next, up);
+        sc_physics_set_velocity(env->physics, sim->body, v3_scale(v3_sub(goal, sim->previous), 1.0 / dt));
+    }
+
+    /* elevation regulator: hold the body initElev over the plane of its anchored feet */
+    int anchored = anchored_count(c);
+    sc_vec3 support = v3(0, 0, 0);
+    for (int i = 0; i < n; i++)
+        support = v3_add(support, c->legs[i].contact);
+    support = v3_scale(support, 1.0 / n);
+    double height = v3_dot(v3_sub(position, support), c->target_up);
+    double omega_e = 2 * SC_PI * ELEVATION_HZ / c->time_scale;
+    double target = a->init_elev * c->scale;
+    double climb = v3_dot(velocity, c->target_up);
+    double lift = c->mass * (omega_e * omega_e * (target - height) -
+                             2 * ELEVATION_ZETA * omega_e * climb);
+    sc_vec3 force = v3_scale(c->target_up, lift);
+    /* the legs carry the body's weight while enough feet are anchored */
+    double carried = anchored >= 3 ? 1.0 : anchored / 3.0;
+    force = v3_madd(force, env->gravity, -c->mass * carried);
+
+    /* push: each stride pushes toward the requested velocity; with no stride the feet brake */
+    sc_vec3 along = v3_reject(velocity, up);
+    sc_vec3 wanted = swinging ? c->desired_velocity : v3(0, 0, 0);
+    force = v3_madd(force, v3_sub(wanted, along), c->mass / (PUSH_TAU * c->time_scale));
+    sc_physics_add_force(env->physics, c->body, force);
+
+    /* orientation module torque */
+    sc_physics_add_torque(env->physics, c->body,
+                          sc_orient_torque(c, rotation, omega, sc_physics_inertia(env->physics, c->body)));
+}
+
+/* the first surface the sphere meets moving from a to b; 1 with the contact and normal */
+static int sweep(const sc_creature *c, const sc_creature_env *env, sc_vec3 a, sc_vec3 b,
+                 sc_vec3 *point, sc_vec3 *normal)
+{
+    sc_vec3 motion = v3_sub(b, a);
+    double distance = v3_len(motion);
+    if (distance > 1e-12) {
+        sc_vec3 dir = v3_scale(motion, 1.0 / distance);
+        double t;
+        if (sc_query_raycast(env->query, a, dir, distance + c->foot_radius, &t, normal) &&
+            v3_dot(dir, *normal) < 0) {
+            *point = v3_madd(a, dir, t);
+            return 1;
+        }
+    }
+    /* grazing contact: the sphere overlaps a surface it moves into */
+    if (sc_query_nearest(env->query, b, c->foot_radius, point, normal) &&
+        v3_dot(motion, *normal) < 0)
+        return 1;
+    return 0;
+}
+
+void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt)
+{
+    const sc_model *m = c->model;
+    int n = m->leg_count;
+    sc_vec3 position;
+    sc_quat rotation;
+    sc_creature_body(c, env, &position, &rotation);
+    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    int orient = 0;
+    for (int i = 0; i < n; i++) {
+        sc_leg_sim *sim = &c->legs[i];
+        sc_vec3 now = sc_physics_position(env->physics, sim->body);
+        sc_vec3 point, normal;
+        if (sim->state == SC_LEG_SWING) {
+            /* anchoring: the stride ends where the target node strikes a surface (§5.4) */
+            sim->elapsed += dt;
+            if (sweep(c, env, sim->previous, now, &point, &normal)) {
+                anchor(c, env, i, point, normal);
+                orient = 1;
+            } else if (sim->elapsed >= sim->duration) {
+                sim->state = SC_LEG_SEARCH;
+                sim->search_probe = 0;
+                sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
+            }
+        } else if (sim->state == SC_LEG_SEARCH) {
+            /* search reflex: probe in widening circles; give up by retracting to the rest place */
+            int found = sc_reflex_search(c, env, i, position, rotation, &point, &normal);
+            if (found > 0) {
+                anchor(c, env, i, point, normal);
+                orient = 1;
+            } else if (found < 0) {
+                sc_vec3 rest = v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].rest_foot_body, c->scale)));
+                sc_physics_set_position(env->physics, sim->body, v3_madd(rest, up, c->foot_radius));
+                sim->search_probe = 0;
+                sim->contact = rest;
+            }
+        }
+        /* limb integrity: flag a leg whose foot is nearly out of reach of its coxa */
+        sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
+        double reach = m->legs[i].reach * c->scale;
+        if (sim->state == SC_LEG_STANCE && v3_dist(coxa, sim->contact) > STRETCH_LIMIT * reach)
+            sim->flags |= SC_FLAG_STRETCHED;
+        else
+            sim->flags &= ~SC_FLAG_STRETCHED;
+    }
+    if (orient)
+        sc_orient_update(c, position, rotation);
+}
+
+void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
+{
+    const sc_model *m = c->model;
+    sc_vec3 position;
+    sc_quat rotation;
+    sc_creature_body(c, env, &position, &rotation);
+    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    sc_quat root_rotation = quat_mul(rotation, m->root_in_body);
+    sc_quat root_inverse = quat_conj(m->rest_world_rot[m->root]);
+    sc_ik_def def = sc_default_ik_def();
+    for (int i = 0; i < m->leg_count; i++) {
+        const sc_model_leg *leg = &m->legs[i];
+        /* the coxa's parent: a body bone, rigid relative to the root */
+        int parent = leg->parent_bone;
+        sc_vec3 rel = quat_rotate(root_inverse, v3_sub(m->rest_world_pos[parent], m->rest_world_pos[m->root]));
+        sc_quat rel_rot = quat_mul(root_inverse, m->rest_world_rot[parent]);
+        sc_vec3 parent_pos = v3_add(position, quat_rotate(root_rotation, v3_scale(rel, c->scale)));
+        sc_quat parent_rot = quat_mul(root_rotation, rel_rot);
+        sc_vec3 target = foot_of(c, env, i, up);
+        sc_ik_solve_leg(m, i, &parent_pos, &parent_rot, c->scale, &target, &def, c->legs[i].angles, NULL);
+        for (int j = 0; j < leg->info.joint_count; j++) {
+            sc_quat q = quat_axis_angle(leg->joints[j].axis_bone, c->legs[i].angles[j]);
+            double *out = c->bone_rotations + 4 * leg->joints[j].bone;
+            out[0] = q.w, out[1] = q.x, out[2] = q.y, out[3] = q.z;
+        }
+    }
+}

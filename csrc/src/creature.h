@@ -1,0 +1,99 @@
+/* Private: per-take creature state and the modules that step it (gait, strides, regulators). */
+#ifndef SCUTTLE_CREATURE_H
+#define SCUTTLE_CREATURE_H
+
+#include "model_internal.h"
+#include "physics.h"
+#include "query.h"
+#include "scuttle/gait.h"
+#include "scuttle/stride.h"
+#include "scuttle/world.h"
+
+/* one leg's simulation state */
+typedef struct sc_leg_sim {
+    sc_leg_state state;
+    int flags;
+    int body;               /* physics handle of the target-node sphere */
+    int pending;            /* the gait or a reflex asked this leg to step */
+    sc_vec3 contact;        /* last contact point (foot on the surface) */
+    sc_vec3 normal;         /* surface normal there */
+    sc_vec3 previous;       /* target centre before the current substep */
+    /* the current stride */
+    sc_stride_path path;
+    sc_vec3 origin;         /* target centre at lift-off */
+    sc_vec3 direction;      /* unit step direction on the surface (vDirection) */
+    double length, height;  /* scale of the path's x and y, metres */
+    double duration, elapsed;
+    int search_probe;       /* search reflex: probes tried so far */
+    double angles[SC_MAX_LEG_JOINTS]; /* IK state, radians relative to rest */
+} sc_leg_sim;
+
+/* one creature instance: the per-take state for a shared model */
+typedef struct sc_creature {
+    const sc_model *model;
+    double scale;
+    double time_scale;     /* durations scale with sqrt(scale) (dynamic similarity) */
+    uint64_t rng;
+    int body;              /* physics handle of the body */
+    sc_steering steering;
+    sc_vec3 desired_velocity;
+    sc_gait_table gait;
+    double gait_clock;     /* phase of the gait cycle in [0, 1) */
+    double step_duration;  /* current full stride path duration, seconds */
+    double foot_radius;
+    double mass;
+    sc_vec3 target_up;     /* orientation module: up the anchored feet ask for */
+    sc_vec3 heading;       /* the last steering direction on the surface */
+    int orient_accurate;   /* 1 when the last update used the weighted plane fit */
+    sc_leg_sim legs[SC_MAX_LEGS];
+    double *bone_rotations; /* [4 * bone_count], refreshed by sc_creature_solve_pose */
+} sc_creature;
+
+/* everything a creature's modules may touch in its world */
+typedef struct sc_creature_env {
+    sc_physics *physics;
+    const sc_query *query;
+    sc_vec3 gravity;
+} sc_creature_env;
+
+/* places a new creature on the surface nearest def->position and creates its bodies */
+sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creature_def *def,
+                           const sc_creature_env *env, char *err, size_t err_len);
+
+/* releases what sc_creature_init allocated */
+void sc_creature_release(sc_creature *c);
+
+/* gait, strides and body forces before the physics substep */
+void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt);
+
+/* strike detection, anchoring, reflexes and regulators after the physics substep */
+void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt);
+
+/* solves IK for every leg and refreshes bone_rotations */
+void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env);
+
+/* body frame origin and rotation in world */
+void sc_creature_body(const sc_creature *c, const sc_creature_env *env, sc_vec3 *position,
+                      sc_quat *rotation);
+
+/* steering: the velocity the behavioural layer asks for, on the surface (steer.c) */
+sc_vec3 sc_steer_desired_velocity(const sc_creature *c, sc_vec3 position, sc_quat rotation);
+
+/* orientation module: recompute target_up from the feet (orient.c) */
+void sc_orient_update(sc_creature *c, sc_vec3 position, sc_quat rotation);
+
+/* orientation module: the torque toward target_up and the heading (orient.c) */
+sc_vec3 sc_orient_torque(const sc_creature *c, sc_quat rotation, sc_vec3 angular_velocity,
+                         double inertia);
+
+/* search reflex: one probe for a surface near a leg that failed to strike (reflex.c) */
+int sc_reflex_search(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 position,
+                     sc_quat rotation, sc_vec3 *out_point, sc_vec3 *out_normal);
+
+/* stance reflex: whether an idle leg is far enough from its rest place to step (reflex.c) */
+int sc_reflex_stance(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation);
+
+/* a uniform random number in [0, 1) from the creature's own stream */
+double sc_creature_random(sc_creature *c);
+
+#endif

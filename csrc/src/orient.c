@@ -1,0 +1,101 @@
+/* Orientation module (paper §5.6): pitch and roll from the anchored feet, yaw from steering. */
+#include <math.h>
+
+#include "creature.h"
+#include "vecmath.h"
+
+/* weighted least-squares plane z = a x + b y + c in the body frame; returns 0 if degenerate */
+static int fit_plane(const sc_vec3 *p, const double *w, int n, sc_vec3 *normal)
+{
+    double sw = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, syy = 0, sxz = 0, syz = 0;
+    for (int i = 0; i < n; i++) {
+        sw += w[i];
+        sx += w[i] * p[i].x;
+        sy += w[i] * p[i].y;
+        sz += w[i] * p[i].z;
+    }
+    if (sw <= 0)
+        return 0;
+    double mx = sx / sw, my = sy / sw, mz = sz / sw;
+    for (int i = 0; i < n; i++) {
+        double dx = p[i].x - mx, dy = p[i].y - my, dz = p[i].z - mz;
+        sxx += w[i] * dx * dx;
+        sxy += w[i] * dx * dy;
+        syy += w[i] * dy * dy;
+        sxz += w[i] * dx * dz;
+        syz += w[i] * dy * dz;
+    }
+    double det = sxx * syy - sxy * sxy;
+    if (fabs(det) < 1e-18)
+        return 0;
+    double a = (sxz * syy - syz * sxy) / det;
+    double b = (syz * sxx - sxz * sxy) / det;
+    *normal = v3_norm(v3(-a, -b, 1));
+    return 1;
+}
+
+void sc_orient_update(sc_creature *c, sc_vec3 position, sc_quat rotation)
+{
+    const sc_model *m = c->model;
+    int n = m->leg_count, per_side = n / 2;
+    sc_quat inverse = quat_conj(rotation);
+    sc_vec3 local[SC_MAX_LEGS];
+    double weight[SC_MAX_LEGS];
+    int anchored = 0;
+    for (int i = 0; i < n; i++) {
+        local[i] = quat_rotate(inverse, v3_sub(c->legs[i].contact, position));
+        /* the front pair leads: initOrientBias amplifies its say in pitch */
+        weight[i] = m->legs[i].rank == 0 ? m->attributes.init_orient_bias : 1.0;
+        anchored += c->legs[i].state == SC_LEG_STANCE;
+    }
+    if (anchored < 3)
+        return;
+
+    /* simplified: front vs back coupling for pitch, left vs right for roll */
+    sc_vec3 front = v3_scale(v3_add(local[0], local[per_side]), 0.5);
+    sc_vec3 back = v3_scale(v3_add(local[per_side - 1], local[n - 1]), 0.5);
+    sc_vec3 left = v3(0, 0, 0), right = v3(0, 0, 0);
+    for (int i = 0; i < per_side; i++) {
+        left = v3_add(left, local[i]);
+        right = v3_add(right, local[per_side + i]);
+    }
+    sc_vec3 pitch = v3_norm(v3_sub(front, back));
+    sc_vec3 roll = v3_norm(v3_sub(left, right));
+    sc_vec3 simple_up = v3_norm(v3_cross(pitch, roll));
+
+    /* accurate: a plane through all feet, asked for on large elevation changes at the front */
+    double elev = c->model->attributes.init_elev * c->scale;
+    double front_change = fabs(front.z - back.z);
+    sc_vec3 accurate_up;
+    c->orient_accurate = front_change > elev && fit_plane(local, weight, n, &accurate_up);
+    sc_vec3 up_local = c->orient_accurate ? accurate_up : simple_up;
+    if (v3_len(up_local) < 0.5 || up_local.z < 0.05)
+        return;
+    c->target_up = quat_rotate(rotation, up_local);
+}
+
+sc_vec3 sc_orient_torque(const sc_creature *c, sc_quat rotation, sc_vec3 omega, double inertia)
+{
+    const sc_attributes *a = &c->model->attributes;
+    double c1 = a->init_orient_sens / (c->time_scale * c->time_scale);
+    double c2 = a->orient_damping / c->time_scale;
+    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    sc_vec3 forward = quat_rotate(rotation, v3(1, 0, 0));
+
+    /* pitch and roll: about up x target, by the angle between them */
+    sc_vec3 axis = v3_cross(up, c->target_up);
+    double s = v3_len(axis);
+    double angle = atan2(s, v3_dot(up, c->target_up));
+    sc_vec3 tilt = s > 1e-12 ? v3_scale(axis, angle / s) : v3(0, 0, 0);
+
+    /* yaw: about up, toward the steering heading on the surface */
+    sc_vec3 heading = v3_reject(c->heading, up);
+    sc_vec3 yaw = v3(0, 0, 0);
+    if (v3_len(heading) > 1e-9) {
+        heading = v3_norm(heading);
+        double yaw_angle = atan2(v3_dot(v3_cross(forward, heading), up), v3_dot(forward, heading));
+        yaw = v3_scale(up, yaw_angle);
+    }
+    /* torque = axis x delta x c1 - omega x c2, in units of the body's inertia */
+    return v3_scale(v3_sub(v3_scale(v3_add(tilt, yaw), c1), v3_scale(omega, c2)), inertia);
+}

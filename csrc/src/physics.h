@@ -1,0 +1,46 @@
+/* Private adapter over ODE: rigid bodies (creature hulls, target-node spheres) and static meshes. */
+#ifndef SCUTTLE_PHYSICS_H
+#define SCUTTLE_PHYSICS_H
+
+#include "scuttle/base.h"
+
+typedef struct sc_physics sc_physics;
+
+/* creates an ODE world, a hash space and a contact group with room for max_bodies */
+sc_status sc_physics_create(sc_vec3 gravity, int max_bodies, sc_physics **out, char *err,
+                            size_t err_len);
+
+/* adds a static trimesh (copied, preprocessed with face angles) */
+sc_status sc_physics_add_static_mesh(sc_physics *physics, const double *positions,
+                                     int vertex_count, const int32_t *triangles,
+                                     int triangle_count, char *err, size_t err_len);
+
+/* adds a dynamic body with a box-shaped convex hull spanning lo..hi in its own frame; returns its handle */
+int sc_physics_add_hull_body(sc_physics *physics, double mass, sc_vec3 lo, sc_vec3 hi,
+                             sc_vec3 position, sc_quat rotation);
+
+/* adds a target-node sphere body (no gravity, no environment collision); returns its handle */
+int sc_physics_add_sphere_body(sc_physics *physics, double mass, double radius, sc_vec3 position);
+
+/* makes a body kinematic (anchored, moved only by the caller) or dynamic again */
+void sc_physics_set_kinematic(sc_physics *physics, int body, int kinematic);
+
+sc_vec3 sc_physics_position(const sc_physics *physics, int body);
+sc_quat sc_physics_rotation(const sc_physics *physics, int body);
+sc_vec3 sc_physics_velocity(const sc_physics *physics, int body);
+sc_vec3 sc_physics_angular_velocity(const sc_physics *physics, int body);
+void sc_physics_set_position(sc_physics *physics, int body, sc_vec3 position);
+void sc_physics_set_velocity(sc_physics *physics, int body, sc_vec3 velocity);
+void sc_physics_add_force(sc_physics *physics, int body, sc_vec3 force);
+void sc_physics_add_torque(sc_physics *physics, int body, sc_vec3 torque);
+
+/* mean principal moment of inertia of a body, kg m^2 */
+double sc_physics_inertia(const sc_physics *physics, int body);
+
+/* collides hulls with the environment and each other, then advances by dt */
+void sc_physics_step(sc_physics *physics, double dt);
+
+/* releases the ODE world and everything in it; NULL is allowed */
+void sc_physics_free(sc_physics *physics);
+
+#endif

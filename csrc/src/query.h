@@ -1,0 +1,34 @@
+/* Private adapter over Embree 3: ray casts and nearest-point queries on the static environment. */
+#ifndef SCUTTLE_QUERY_H
+#define SCUTTLE_QUERY_H
+
+#include "scuttle/base.h"
+
+typedef struct sc_query sc_query;
+
+/* creates an empty query scene with its own Embree device */
+sc_status sc_query_create(sc_query **out, char *err, size_t err_len);
+
+/* adds a triangle mesh (copied); positions[3 * vertex_count], triangles[3 * triangle_count] */
+sc_status sc_query_add_mesh(sc_query *query, const double *positions, int vertex_count,
+                            const int32_t *triangles, int triangle_count, char *err,
+                            size_t err_len);
+
+/* builds the BVH; queries are valid after this */
+sc_status sc_query_commit(sc_query *query, char *err, size_t err_len);
+
+/* first hit of origin + t * dir, t in [0, max_t]; the normal faces the ray's origin */
+int sc_query_raycast(const sc_query *query, sc_vec3 origin, sc_vec3 dir, double max_t,
+                     double *out_t, sc_vec3 *out_normal);
+
+/* nearest surface point to p within max_distance and the triangle's normal facing p */
+int sc_query_nearest(const sc_query *query, sc_vec3 p, double max_distance, sc_vec3 *out_point,
+                     sc_vec3 *out_normal);
+
+/* number of triangles added so far */
+int sc_query_triangle_count(const sc_query *query);
+
+/* releases the scene and the device; NULL is allowed */
+void sc_query_free(sc_query *query);
+
+#endif

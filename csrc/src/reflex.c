@@ -1,0 +1,54 @@
+/* Reflexes (paper §6): the search reflex probes in widening circles; the stance reflex re-steps. */
+#include <math.h>
+
+#include "creature.h"
+#include "vecmath.h"
+
+/* probes per ring of the search and the number of rings before giving up */
+#define SEARCH_PROBES_PER_RING 6
+#define SEARCH_RINGS 4
+
+int sc_reflex_search(sc_creature *c, const sc_creature_env *env, int leg_index, sc_vec3 position,
+                     sc_quat rotation, sc_vec3 *out_point, sc_vec3 *out_normal)
+{
+    const sc_model_leg *leg = &c->model->legs[leg_index];
+    sc_leg_sim *sim = &c->legs[leg_index];
+    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    sc_vec3 forward = quat_rotate(rotation, v3(1, 0, 0));
+    sc_vec3 side = v3_cross(up, forward);
+    double length = leg->info.length * c->scale;
+    int ring = sim->search_probe / SEARCH_PROBES_PER_RING;
+    if (ring >= SEARCH_RINGS)
+        return -1;
+    /* a random angle on a ring that widens with every round */
+    double radius = (ring + 1) * 0.15 * length;
+    double angle = 2 * SC_PI * sc_creature_random(c);
+    sim->search_probe++;
+    sc_vec3 centre = sc_physics_position(env->physics, sim->body);
+    sc_vec3 probe = v3_add(centre, v3_add(v3_scale(forward, radius * cos(angle)),
+                                          v3_scale(side, radius * sin(angle))));
+    /* look down (along -up) from a little above the probe, as far as the leg can reach */
+    sc_vec3 from = v3_madd(probe, up, 0.3 * length);
+    double t;
+    sc_vec3 normal;
+    if (!sc_query_raycast(env->query, from, v3_scale(up, -1), 1.5 * length, &t, &normal))
+        return 0;
+    sc_vec3 hit = v3_madd(from, up, -t);
+    sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(leg->coxa_body, c->scale)));
+    if (v3_dist(coxa, hit) > 0.95 * leg->reach * c->scale)
+        return 0;
+    *out_point = hit;
+    *out_normal = normal;
+    return 1;
+}
+
+int sc_reflex_stance(const sc_creature *c, int leg_index, sc_vec3 position, sc_quat rotation)
+{
+    const sc_model_leg *leg = &c->model->legs[leg_index];
+    const sc_leg_sim *sim = &c->legs[leg_index];
+    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    sc_vec3 rest = v3_add(position, quat_rotate(rotation, v3_scale(leg->rest_foot_body, c->scale)));
+    sc_vec3 offset = v3_reject(v3_sub(sim->contact, rest), up);
+    double threshold = 0.35 * c->model->attributes.legs[leg_index].max_stride * c->scale;
+    return v3_len(offset) > threshold;
+}
