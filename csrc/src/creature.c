@@ -48,6 +48,7 @@ static void anchor(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 
 {
     sc_leg_sim *sim = &c->legs[leg];
     sim->state = SC_LEG_STANCE;
+    sim->phase = sim->duration > 0 ? sim->elapsed / sim->duration : 0.0;
     sim->contact = point;
     sim->normal = normal;
     sim->pending = 0;
@@ -64,7 +65,7 @@ sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creat
     memset(c, 0, sizeof *c);
     if (!(def->scale > 0) || !isfinite(def->scale))
         return sc_fail(SC_ERR_INVALID, err, err_len, "creature scale must be > 0");
-    if (!v3_finite(def->position) || !isfinite(def->heading_deg))
+    if (!v3_finite(def->position) || !v3_finite(def->up) || !isfinite(def->heading_deg))
         return sc_fail(SC_ERR_INVALID, err, err_len, "creature position and heading must be finite");
     c->model = model;
     c->scale = def->scale;
@@ -91,6 +92,8 @@ sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creat
         return sc_fail(SC_ERR_INVALID, err, err_len, "no surface to stand on near (%g, %g, %g)",
                        def->position.x, def->position.y, def->position.z);
     }
+    if (v3_len(def->up) > 1e-9)
+        up = v3_norm(def->up);
     sc_vec3 reference = fabs(up.x) > 0.999 ? v3(0, 1, 0) : v3(1, 0, 0);
     sc_vec3 x0 = v3_norm(v3_reject(reference, up));
     sc_vec3 y0 = v3_cross(up, x0);
@@ -336,6 +339,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
         if (sim->state == SC_LEG_SWING) {
             /* anchoring: the stride ends where the target node strikes a surface (§5.4) */
             sim->elapsed += dt;
+            sim->phase = sim->elapsed / sim->duration;
             if (sweep(c, env, sim->previous, now, &point, &normal)) {
                 anchor(c, env, i, point, normal);
                 orient = 1;

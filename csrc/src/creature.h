@@ -24,6 +24,7 @@ typedef struct sc_leg_sim {
     sc_vec3 direction;      /* unit step direction on the surface (vDirection) */
     double length, height;  /* scale of the path's x and y, metres */
     double duration, elapsed;
+    double phase;           /* elapsed / duration now, or at the strike that anchored the leg */
     int search_probe;       /* search reflex: probes tried so far */
     double angles[SC_MAX_LEG_JOINTS]; /* IK state, radians relative to rest */
 } sc_leg_sim;

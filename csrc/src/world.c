@@ -29,6 +29,7 @@ sc_creature_def sc_default_creature_def(void)
 {
     sc_creature_def def;
     def.position = v3(0, 0, 0);
+    def.up = v3(0, 0, 0);
     def.heading_deg = 0;
     def.scale = 1;
     def.seed = 1;
@@ -203,6 +204,8 @@ sc_status sc_world_read_creature(const sc_world *w, int id, sc_creature_output *
             out->leg_states[i] = sim->state;
         if (out->leg_flags)
             out->leg_flags[i] = sim->flags;
+        if (out->phases)
+            out->phases[i] = sim->phase;
         if (out->targets)
             out->targets[3 * i] = t.x, out->targets[3 * i + 1] = t.y, out->targets[3 * i + 2] = t.z;
         if (out->contacts)

@@ -39,12 +39,13 @@ sc_status sc_world_commit(sc_world *world, char *err, size_t err_len);
 /** Where and how a creature starts. */
 typedef struct sc_creature_def {
     sc_vec3 position;   /* a point near the surface to stand on */
+    sc_vec3 up;         /* initial body up, or zero for the normal of that surface */
     double heading_deg; /* about the surface normal, counter-clockwise from world +X projected */
     double scale;       /* uniform creature scale, default 1 */
     uint64_t seed;      /* seed of the creature's random choices */
 } sc_creature_def;
 
-/** Returns the default creature definition (origin, heading 0, scale 1, seed 1). */
+/** Returns the default creature definition (origin, surface normal up, heading 0, scale 1, seed 1). */
 sc_creature_def sc_default_creature_def(void);
 
 /** Adds a creature of model standing on the surface nearest def->position; *out_id is its index. */
@@ -99,6 +100,7 @@ typedef struct sc_creature_output {
     double *targets;          /* [3 * leg_count] target node centres, world */
     double *contacts;         /* [3 * leg_count] last contact point of each foot, world */
     double *contact_normals;  /* [3 * leg_count] surface normal at that contact, world */
+    double *phases;           /* [leg_count] stride phase: now if swinging, at the strike if anchored */
 } sc_creature_output;
 
 /** Copies a creature's current pose and leg states into caller-provided arrays. */

@@ -1,0 +1,156 @@
+/* Test scenes: flat ground and the staircase, model loading, hashing. */
+#include "scenes.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "scuttle/attributes.h"
+#include "scuttle/skeleton.h"
+#include "testing.h"
+
+static void add_vertex(test_mesh *m, const double p[3])
+{
+    m->positions = realloc(m->positions, sizeof(double) * 3 * (size_t)(m->vertex_count + 1));
+    for (int k = 0; k < 3; k++)
+        m->positions[3 * m->vertex_count + k] = p[k];
+    m->vertex_count++;
+}
+
+static void add_triangle(test_mesh *m, int a, int b, int c)
+{
+    m->triangles = realloc(m->triangles, sizeof(int32_t) * 3 * (size_t)(m->triangle_count + 1));
+    m->triangles[3 * m->triangle_count] = a;
+    m->triangles[3 * m->triangle_count + 1] = b;
+    m->triangles[3 * m->triangle_count + 2] = c;
+    m->triangle_count++;
+}
+
+void test_mesh_quad(test_mesh *m, const double a[3], const double b[3], const double c[3],
+                    const double d[3])
+{
+    int base = m->vertex_count;
+    add_vertex(m, a);
+    add_vertex(m, b);
+    add_vertex(m, c);
+    add_vertex(m, d);
+    add_triangle(m, base, base + 1, base + 2);
+    add_triangle(m, base, base + 2, base + 3);
+}
+
+void test_mesh_free(test_mesh *m)
+{
+    free(m->positions);
+    free(m->triangles);
+}
+
+test_mesh test_flat_ground(double half)
+{
+    test_mesh m = {0};
+    test_mesh_quad(&m, (double[]){-half, -half, 0}, (double[]){half, -half, 0},
+                   (double[]){half, half, 0}, (double[]){-half, half, 0});
+    return m;
+}
+
+test_mesh test_stairs(void)
+{
+    test_mesh m = {0};
+    double w = 0.5;
+    /* ground before the first riser */
+    test_mesh_quad(&m, (double[]){-2, -w, 0}, (double[]){STAIRS_START, -w, 0},
+                   (double[]){STAIRS_START, w, 0}, (double[]){-2, w, 0});
+    for (int k = 0; k < STAIRS_STEPS; k++) {
+        double x0 = STAIRS_START + k * STAIRS_TREAD, x1 = x0 + STAIRS_TREAD;
+        double z0 = k * STAIRS_RISER, z1 = z0 + STAIRS_RISER;
+        if (k == STAIRS_STEPS - 1)
+            x1 = x0 + 2.0; /* a landing at the top */
+        /* riser facing -x, then the tread facing +z */
+        test_mesh_quad(&m, (double[]){x0, w, z0}, (double[]){x0, -w, z0}, (double[]){x0, -w, z1},
+                       (double[]){x0, w, z1});
+        test_mesh_quad(&m, (double[]){x0, -w, z1}, (double[]){x1, -w, z1}, (double[]){x1, w, z1},
+                       (double[]){x0, w, z1});
+    }
+    return m;
+}
+
+double test_stairs_height(double x)
+{
+    if (x < STAIRS_START)
+        return 0;
+    int k = (int)floor((x - STAIRS_START) / STAIRS_TREAD);
+    if (k >= STAIRS_STEPS)
+        k = STAIRS_STEPS - 1;
+    return (k + 1) * STAIRS_RISER;
+}
+
+double test_stairs_depth(double x, double z)
+{
+    double h = test_stairs_height(x);
+    if (z >= h)
+        return 0;
+    double depth = h - z;
+    if (x >= STAIRS_START) {
+        /* the way out backwards through this step's riser, when above the step below */
+        int k = (int)floor((x - STAIRS_START) / STAIRS_TREAD);
+        if (k >= STAIRS_STEPS)
+            k = STAIRS_STEPS - 1;
+        double below = k * STAIRS_RISER;
+        double riser_x = STAIRS_START + k * STAIRS_TREAD;
+        if (z > below && x - riser_x < depth)
+            depth = x - riser_x;
+    }
+    return depth;
+}
+
+sc_model *test_load_model(const char *name)
+{
+    char err[512], path[256];
+    sc_skeleton *skeleton = NULL;
+    sc_attributes attributes;
+    sc_axis_def axes = sc_default_axis_def();
+    snprintf(path, sizeof path, "rigs/%s.skeleton.xml", name);
+    if (sc_skeleton_load_xml(sc_test_path(path), &axes, &skeleton, err, sizeof err) != SC_OK) {
+        fprintf(stderr, "%s\n", err);
+        return NULL;
+    }
+    snprintf(path, sizeof path, "presets/%s.json", name);
+    if (sc_attributes_load_json(sc_test_path(path), &attributes, err, sizeof err) != SC_OK) {
+        fprintf(stderr, "%s\n", err);
+        sc_skeleton_free(skeleton);
+        return NULL;
+    }
+    sc_model *model = NULL;
+    sc_model_def def = sc_default_model_def();
+    if (sc_model_compile(skeleton, &attributes, &def, &model, err, sizeof err) != SC_OK)
+        fprintf(stderr, "%s\n", err);
+    sc_skeleton_free(skeleton);
+    return model;
+}
+
+sc_world *test_world(const test_mesh *mesh, int substeps)
+{
+    char err[512];
+    sc_world_def def = sc_default_world_def();
+    def.substeps = substeps;
+    def.max_creatures = 300;
+    sc_world *world = NULL;
+    if (sc_world_create(&def, &world, err, sizeof err) != SC_OK ||
+        sc_world_add_mesh(world, mesh->positions, mesh->vertex_count, mesh->triangles,
+                          mesh->triangle_count, err, sizeof err) != SC_OK ||
+        sc_world_commit(world, err, sizeof err) != SC_OK) {
+        fprintf(stderr, "%s\n", err);
+        sc_world_free(world);
+        return NULL;
+    }
+    return world;
+}
+
+uint64_t test_hash(uint64_t hash, const void *data, size_t size)
+{
+    const unsigned char *bytes = data;
+    for (size_t i = 0; i < size; i++) {
+        hash ^= bytes[i];
+        hash *= 0x100000001b3ULL;
+    }
+    return hash;
+}

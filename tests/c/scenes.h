@@ -1,0 +1,49 @@
+/* Test scenes and measurements shared by the C tests and benchmarks. */
+#ifndef SCUTTLE_TEST_SCENES_H
+#define SCUTTLE_TEST_SCENES_H
+
+#include "scuttle/model.h"
+#include "scuttle/world.h"
+
+/** Staircase used by the scenario tests: riser 5 cm, tread 12 cm, first riser at x = 0.3 m. */
+#define STAIRS_RISER 0.05
+#define STAIRS_TREAD 0.12
+#define STAIRS_START 0.3
+#define STAIRS_STEPS 14
+
+/** A growable triangle mesh in flat arrays. */
+typedef struct test_mesh {
+    double *positions;
+    int32_t *triangles;
+    int vertex_count, triangle_count;
+} test_mesh;
+
+/** Adds a quad (a, b, c, d counter-clockwise seen from its front). */
+void test_mesh_quad(test_mesh *mesh, const double a[3], const double b[3], const double c[3],
+                    const double d[3]);
+
+/** Frees the mesh arrays. */
+void test_mesh_free(test_mesh *mesh);
+
+/** A flat square of half-size half at height 0. */
+test_mesh test_flat_ground(double half);
+
+/** The staircase along +x, 1 m wide, with flat ground before it and a landing after it. */
+test_mesh test_stairs(void);
+
+/** Height of the staircase surface at x. */
+double test_stairs_height(double x);
+
+/** Depth of (x, z) below the staircase surface (0 when above or on it). */
+double test_stairs_depth(double x, double z);
+
+/** Loads rigs/NAME.skeleton.xml and presets/NAME.json into a model; prints and returns NULL on error. */
+sc_model *test_load_model(const char *name);
+
+/** Creates a committed world holding mesh. */
+sc_world *test_world(const test_mesh *mesh, int substeps);
+
+/** 64-bit FNV-1a over bytes, continuing from hash. */
+uint64_t test_hash(uint64_t hash, const void *data, size_t size);
+
+#endif
