@@ -189,8 +189,8 @@ typedef struct attr_fault {
 } attr_fault;
 
 __attribute__((format(printf, 7, 8))) static int set_fault(attr_fault *f, fault_kind kind,
-                                                            int index, int leg, int joint,
-                                                            int element, const char *fmt, ...)
+                                                           int index, int leg, int joint,
+                                                           int element, const char *fmt, ...)
 {
     f->kind = kind;
     f->index = index;
@@ -210,14 +210,20 @@ static const char *rule_violation(double v, number_rule rule)
     if (!isfinite(v))
         return "must be finite";
     switch (rule) {
-    case RULE_POSITIVE: return v > 0 ? NULL : "must be > 0";
-    case RULE_NON_NEGATIVE: return v >= 0 ? NULL : "must be >= 0";
-    case RULE_AT_LEAST_ONE: return v >= 1 ? NULL : "must be >= 1";
+    case RULE_POSITIVE:
+        return v > 0 ? NULL : "must be > 0";
+    case RULE_NON_NEGATIVE:
+        return v >= 0 ? NULL : "must be >= 0";
+    case RULE_AT_LEAST_ONE:
+        return v >= 1 ? NULL : "must be >= 1";
     }
     return NULL;
 }
 
-static int name_ok(const char *name) { return memchr(name, '\0', SC_ATTR_NAME_MAX) && name[0]; }
+static int name_ok(const char *name)
+{
+    return memchr(name, '\0', SC_ATTR_NAME_MAX) && name[0];
+}
 
 /* checks one joint; returns 1 and fills *f on the first bad value */
 static int joint_fault(const sc_leg_attr *leg, int l, int j, attr_fault *f)
@@ -228,8 +234,7 @@ static int joint_fault(const sc_leg_attr *leg, int l, int j, attr_fault *f)
                          SC_ATTR_NAME_MAX - 1);
     for (int k = 0; k < j; k++)
         if (strcmp(leg->joints[k].segment, joint->segment) == 0)
-            return set_fault(f, FAULT_SEGMENT, 0, l, j, -1, "\"%s\" appears twice",
-                             joint->segment);
+            return set_fault(f, FAULT_SEGMENT, 0, l, j, -1, "\"%s\" appears twice", joint->segment);
     if (!v3_finite(joint->axis) || fabs(v3_len(joint->axis) - 1.0) > 1e-6)
         return set_fault(f, FAULT_AXIS, 0, l, j, -1, "must be a unit vector");
     double lo = joint->limit_min, hi = joint->limit_max;
@@ -300,19 +305,37 @@ static void fault_struct_path(const sc_attributes *a, const attr_fault *f, char 
     const char *segment = f->joint >= 0 ? a->legs[f->leg].joints[f->joint].segment : "";
     int n = SC_ATTR_NAME_MAX - 1; /* names are validated before anything inside them */
     switch (f->kind) {
-    case FAULT_SPECIES: snprintf(out, cap, "species"); break;
-    case FAULT_LEGS: snprintf(out, cap, "legs"); break;
-    case FAULT_GLOBAL: snprintf(out, cap, "%s", global_numbers[f->index].key); break;
-    case FAULT_GAIT: snprintf(out, cap, "gait"); break;
-    case FAULT_LEG_NAME: snprintf(out, cap, "legs[%d].name", f->leg); break;
-    case FAULT_LEG: snprintf(out, cap, "legs.%.*s.%s", n, leg, leg_numbers[f->index].key); break;
-    case FAULT_JOINT_COUNT: snprintf(out, cap, "legs.%.*s.joint_count", n, leg); break;
-    case FAULT_SEGMENT: snprintf(out, cap, "legs.%.*s.joints[%d].segment", n, leg, f->joint); break;
+    case FAULT_SPECIES:
+        snprintf(out, cap, "species");
+        break;
+    case FAULT_LEGS:
+        snprintf(out, cap, "legs");
+        break;
+    case FAULT_GLOBAL:
+        snprintf(out, cap, "%s", global_numbers[f->index].key);
+        break;
+    case FAULT_GAIT:
+        snprintf(out, cap, "gait");
+        break;
+    case FAULT_LEG_NAME:
+        snprintf(out, cap, "legs[%d].name", f->leg);
+        break;
+    case FAULT_LEG:
+        snprintf(out, cap, "legs.%.*s.%s", n, leg, leg_numbers[f->index].key);
+        break;
+    case FAULT_JOINT_COUNT:
+        snprintf(out, cap, "legs.%.*s.joint_count", n, leg);
+        break;
+    case FAULT_SEGMENT:
+        snprintf(out, cap, "legs.%.*s.joints[%d].segment", n, leg, f->joint);
+        break;
     case FAULT_AXIS:
     case FAULT_LIMITS:
     case FAULT_STIFFNESS:
         snprintf(out, cap, "legs.%.*s.joints.%.*s.%s", n, leg, n, segment,
-                 joint_keys[f->kind == FAULT_AXIS ? 0 : f->kind == FAULT_LIMITS ? 1 : 2]);
+                 joint_keys[f->kind == FAULT_AXIS     ? 0
+                            : f->kind == FAULT_LIMITS ? 1
+                                                      : 2]);
         break;
     }
 }
@@ -357,11 +380,17 @@ static size_t utf8_sequence(const unsigned char *s, size_t n)
     if (b < 0x80)
         return 1;
     if ((b & 0xE0) == 0xC0) {
-        len = 2, cp = b & 0x1F, min = 0x80;
+        len = 2;
+        cp = b & 0x1F;
+        min = 0x80;
     } else if ((b & 0xF0) == 0xE0) {
-        len = 3, cp = b & 0x0F, min = 0x800;
+        len = 3;
+        cp = b & 0x0F;
+        min = 0x800;
     } else if ((b & 0xF8) == 0xF0) {
-        len = 4, cp = b & 0x07, min = 0x10000;
+        len = 4;
+        cp = b & 0x07;
+        min = 0x10000;
     } else {
         return 0;
     }
@@ -378,7 +407,10 @@ static size_t utf8_sequence(const unsigned char *s, size_t n)
 }
 
 /* byte length of the character whose (valid) lead byte is b */
-static size_t utf8_lead_length(unsigned char b) { return b < 0x80 ? 1 : b < 0xE0 ? 2 : b < 0xF0 ? 3 : 4; }
+static size_t utf8_lead_length(unsigned char b)
+{
+    return b < 0x80 ? 1 : b < 0xE0 ? 2 : b < 0xF0 ? 3 : 4;
+}
 
 static size_t utf8_encode(uint32_t cp, char *out)
 {
@@ -430,7 +462,9 @@ static void show_text(const char *s, int cut, char *out, size_t cap)
             n = (size_t)snprintf(piece, sizeof piece, "\\u%04x", *p);
             p++;
         } else if (*p == '"' || *p == '\\') {
-            piece[0] = '\\', piece[1] = (char)*p, n = 2;
+            piece[0] = '\\';
+            piece[1] = (char)*p;
+            n = 2;
             p++;
         } else {
             n = utf8_lead_length(*p);
@@ -482,7 +516,10 @@ static size_t tok_end(const jsmntok_t *t)
     return (size_t)(t->type == JSMN_STRING ? t->end + 1 : t->end);
 }
 
-static int is_space(char ch) { return ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r'; }
+static int is_space(char ch)
+{
+    return ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r';
+}
 
 /* 1-based line and column (in characters) of a byte offset */
 static void line_col(const parse_ctx *c, size_t offset, long *line, long *col)
@@ -661,7 +698,8 @@ static sc_status check_primitive(parse_ctx *c, int tok)
         (n == 4 && memcmp(p, "null", 4) == 0) || is_json_number(p, n))
         return SC_OK;
     return syntax(c, (size_t)c->tok[tok].start,
-                  p[0] == '-' || (p[0] >= '0' && p[0] <= '9') ? "invalid number" : "invalid literal");
+                  p[0] == '-' || (p[0] >= '0' && p[0] <= '9') ? "invalid number"
+                                                              : "invalid literal");
 }
 
 /* the bytes between two tokens: whitespace around exactly one sep, or only whitespace (sep 0) */
@@ -864,11 +902,21 @@ static size_t decode_string(const parse_ctx *c, int tok, char *dst, size_t cap)
             s += 2;
             n = 1;
             switch (esc) {
-            case 'b': enc[0] = '\b'; break;
-            case 'f': enc[0] = '\f'; break;
-            case 'n': enc[0] = '\n'; break;
-            case 'r': enc[0] = '\r'; break;
-            case 't': enc[0] = '\t'; break;
+            case 'b':
+                enc[0] = '\b';
+                break;
+            case 'f':
+                enc[0] = '\f';
+                break;
+            case 'n':
+                enc[0] = '\n';
+                break;
+            case 'r':
+                enc[0] = '\r';
+                break;
+            case 't':
+                enc[0] = '\t';
+                break;
             case 'u': {
                 long cp = hex4(s, (size_t)(e - s));
                 s += 4;
@@ -880,7 +928,9 @@ static size_t decode_string(const parse_ctx *c, int tok, char *dst, size_t cap)
                 n = utf8_encode(cp < 0 ? 0xFFFD : (uint32_t)cp, enc);
                 break;
             }
-            default: enc[0] = esc; break;
+            default:
+                enc[0] = esc;
+                break;
             }
         }
         if (!full && written + n < cap) {
@@ -941,9 +991,11 @@ static void json_path(const parse_ctx *c, int tok, char *out, size_t cap)
         snprintf(out + len, room, "%s", piece);
         len += strlen(piece) < room ? strlen(piece) : room - 1;
     }
-    if (len + 1 >= cap && cap > 4)
-        memcpy(out + cap - 4, "...", 4);
-    trim_utf8(out, cap);
+    if (len + 1 >= cap && cap > 4) {
+        out[cap - 4] = '\0';
+        trim_utf8(out, cap - 3);
+        strcat(out, "...");
+    }
 }
 
 __attribute__((format(printf, 4, 5))) static sc_status fail_tok(parse_ctx *c, sc_status status,
@@ -962,10 +1014,14 @@ static const char *type_name(const parse_ctx *c, int tok)
 {
     const jsmntok_t *t = &c->tok[tok];
     switch (t->type) {
-    case JSMN_OBJECT: return "an object";
-    case JSMN_ARRAY: return "an array";
-    case JSMN_STRING: return "a string";
-    default: break;
+    case JSMN_OBJECT:
+        return "an object";
+    case JSMN_ARRAY:
+        return "an array";
+    case JSMN_STRING:
+        return "a string";
+    default:
+        break;
     }
     char ch = c->data[t->start];
     return ch == 't' || ch == 'f' ? "a boolean" : ch == 'n' ? "null" : "a number";
@@ -1047,8 +1103,8 @@ static sc_status match_key(parse_ctx *c, int key, const char *const *names, int 
         size_t used = 0;
         expected[0] = '\0';
         for (int i = 0; i < count && used + 1 < sizeof expected; i++) {
-            int w = snprintf(expected + used, sizeof expected - used, "%s%s", i ? ", " : "",
-                             names[i]);
+            int w =
+                snprintf(expected + used, sizeof expected - used, "%s%s", i ? ", " : "", names[i]);
             used += w > 0 ? (size_t)w : 0;
         }
         return fail_tok(c, SC_ERR_PARSE, key, "unknown key \"%s\" (expected %s)", shown, expected);
@@ -1203,17 +1259,28 @@ static sc_status report_fault(parse_ctx *c, const attr_fault *f)
 {
     int tok = -1, at = -1;
     switch (f->kind) {
-    case FAULT_GLOBAL: tok = c->global_tok[f->index]; break;
-    case FAULT_GAIT: tok = c->gait_tok; break;
-    case FAULT_LEG: tok = c->leg_tok[f->leg][f->index]; break;
-    case FAULT_AXIS: tok = c->joint_tok[f->leg][f->joint][0]; break;
+    case FAULT_GLOBAL:
+        tok = c->global_tok[f->index];
+        break;
+    case FAULT_GAIT:
+        tok = c->gait_tok;
+        break;
+    case FAULT_LEG:
+        tok = c->leg_tok[f->leg][f->index];
+        break;
+    case FAULT_AXIS:
+        tok = c->joint_tok[f->leg][f->joint][0];
+        break;
     case FAULT_LIMITS:
         tok = c->joint_tok[f->leg][f->joint][1];
         if (tok >= 0 && f->element >= 0)
             at = tok + 1 + f->element;
         break;
-    case FAULT_STIFFNESS: tok = c->joint_tok[f->leg][f->joint][2]; break;
-    default: break; /* species, legs, names and segments are checked while reading */
+    case FAULT_STIFFNESS:
+        tok = c->joint_tok[f->leg][f->joint][2];
+        break;
+    default:
+        break; /* species, legs, names and segments are checked while reading */
     }
     char path[ATTR_PATH_MAX];
     if (tok < 0) {
@@ -1381,12 +1448,11 @@ sc_status sc_attributes_load_json(const char *path, sc_attributes *out, char *er
     if (!buf)
         st = sc_fail(SC_ERR_NOMEM, err, err_len, "%s: out of memory", path);
     while (st == SC_OK) {
+        if (len > ATTR_MAX_INPUT) {
+            st = sc_fail(SC_ERR_IO, err, err_len, "%s: larger than %u bytes", path, ATTR_MAX_INPUT);
+            break;
+        }
         if (len == cap) {
-            if (cap > ATTR_MAX_INPUT) {
-                st = sc_fail(SC_ERR_IO, err, err_len, "%s: larger than %u bytes", path,
-                             ATTR_MAX_INPUT);
-                break;
-            }
             char *grown = realloc(buf, cap * 2);
             if (!grown) {
                 st = sc_fail(SC_ERR_NOMEM, err, err_len, "%s: out of memory", path);
@@ -1399,8 +1465,7 @@ sc_status sc_attributes_load_json(const char *path, sc_attributes *out, char *er
         len += got;
         if (got == 0) {
             if (ferror(file))
-                st = sc_fail(SC_ERR_IO, err, err_len, "%s: cannot read: %s", path,
-                             strerror(errno));
+                st = sc_fail(SC_ERR_IO, err, err_len, "%s: cannot read: %s", path, strerror(errno));
             break;
         }
     }
