@@ -149,46 +149,72 @@ static char *dup_string(const char *s)
     return copy;
 }
 
-/* 1 when s is valid UTF-8 without control characters (which XML cannot round-trip) */
+/* length of the valid UTF-8 sequence at p (its code point in *cp), or 0 when invalid */
+static int utf8_next(const unsigned char *p, unsigned *cp)
+{
+    unsigned c = p[0];
+    int extra;
+    unsigned value;
+    if (c < 0x80) {
+        *cp = c;
+        return 1;
+    } else if ((c & 0xe0) == 0xc0) {
+        extra = 1;
+        value = c & 0x1f;
+    } else if ((c & 0xf0) == 0xe0) {
+        extra = 2;
+        value = c & 0x0f;
+    } else if ((c & 0xf8) == 0xf0) {
+        extra = 3;
+        value = c & 0x07;
+    } else {
+        return 0;
+    }
+    for (int i = 1; i <= extra; i++) {
+        if ((p[i] & 0xc0) != 0x80)
+            return 0;
+        value = (value << 6) | (p[i] & 0x3f);
+    }
+    /* overlong forms, surrogates and values past Unicode */
+    if ((extra == 1 && value < 0x80) || (extra == 2 && value < 0x800) ||
+        (extra == 3 && value < 0x10000) || value > 0x10ffff || (value >= 0xd800 && value <= 0xdfff))
+        return 0;
+    *cp = value;
+    return extra + 1;
+}
+
+/* 1 when s is non-empty valid UTF-8 without control characters (which XML cannot round-trip) */
 static int valid_name(const char *s)
 {
     const unsigned char *p = (const unsigned char *)s;
     if (!*p)
         return 0;
     while (*p) {
-        unsigned c = *p;
-        int extra;
         unsigned cp;
-        if (c < 0x20 || c == 0x7f)
+        int n = utf8_next(p, &cp);
+        if (!n || cp < 0x20 || (cp >= 0x7f && cp < 0xa0) || cp == 0xfffe || cp == 0xffff)
             return 0;
-        if (c < 0x80) {
-            p++;
-            continue;
-        } else if ((c & 0xe0) == 0xc0) {
-            extra = 1;
-            cp = c & 0x1f;
-        } else if ((c & 0xf0) == 0xe0) {
-            extra = 2;
-            cp = c & 0x0f;
-        } else if ((c & 0xf8) == 0xf0) {
-            extra = 3;
-            cp = c & 0x07;
-        } else {
-            return 0;
-        }
-        p++;
-        for (int i = 0; i < extra; i++, p++) {
-            if ((*p & 0xc0) != 0x80)
-                return 0;
-            cp = (cp << 6) | (*p & 0x3f);
-        }
-        /* overlong forms, surrogates and code points XML does not allow */
-        if ((extra == 1 && cp < 0x80) || (extra == 2 && cp < 0x800) ||
-            (extra == 3 && cp < 0x10000) || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff) ||
-            cp == 0xfffe || cp == 0xffff || (cp >= 0x80 && cp < 0xa0))
-            return 0;
+        p += n;
     }
     return 1;
+}
+
+/* makes a message one line of valid UTF-8: control characters become spaces and bytes of broken
+   sequences (e.g. cut by truncation) become '?' */
+static void sanitize_message(char *s)
+{
+    unsigned char *p = (unsigned char *)s;
+    while (*p) {
+        unsigned cp;
+        int n = utf8_next(p, &cp);
+        if (!n) {
+            *p++ = '?';
+        } else {
+            if (cp < 0x20 || cp == 0x7f)
+                *p = ' ';
+            p += n;
+        }
+    }
 }
 
 /* unit quaternion from OGRE's angle (radians) and axis: built as given, then normalised as
@@ -243,15 +269,16 @@ static name_entry *name_table(const sc_bone *bones, int count)
  *first receives the earlier bone's index */
 static int first_duplicate(const name_entry *table, int count, int *first)
 {
-    int best = -1;
+    int best = -1, group = 0;
     for (int i = 1; i < count; i++) {
-        if (strcmp(table[i - 1].name, table[i].name) == 0 && (best < 0 || table[i].index < best)) {
-            /* the group's smallest index precedes it in the sorted table */
-            int j = i - 1;
-            while (j > 0 && strcmp(table[j - 1].name, table[i].name) == 0)
-                j--;
+        if (strcmp(table[i - 1].name, table[i].name) != 0) {
+            group = i;
+            continue;
+        }
+        /* sorted by (name, index): the group's first entry is the earliest bone of that name */
+        if (best < 0 || table[i].index < best) {
             best = table[i].index;
-            *first = table[j].index;
+            *first = table[group].index;
         }
     }
     return best;
@@ -449,6 +476,7 @@ static sc_status fail_at(const reader *r, long line, sc_status status, const cha
         vsnprintf(r->err + n, r->err_len - (size_t)n, fmt, args);
         va_end(args);
     }
+    sanitize_message(r->err);
     return status;
 }
 

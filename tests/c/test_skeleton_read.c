@@ -412,6 +412,52 @@ static void expect_error(const char *xml, sc_status expected, const char *where,
     CHECKF(strchr(err, '\n') == NULL, "message \"%s\" is not one line", err);
 }
 
+/* 1 when s is valid UTF-8 */
+static int utf8_ok(const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    while (*p) {
+        int extra = *p < 0x80             ? 0
+                    : (*p & 0xe0) == 0xc0 ? 1
+                    : (*p & 0xf0) == 0xe0 ? 2
+                    : (*p & 0xf8) == 0xf0 ? 3
+                                          : -1;
+        if (extra < 0)
+            return 0;
+        for (int i = 1; i <= extra; i++)
+            if ((p[i] & 0xc0) != 0x80)
+                return 0;
+        p += extra + 1;
+    }
+    return 1;
+}
+
+/* a long non-ASCII name cut short in a message still leaves valid UTF-8 */
+static void check_utf8_truncation(void)
+{
+    char xml[2048];
+    char name[512] = "x";
+    for (int i = 0; i < 150; i++)
+        strcat(name, "\xc3\xa9"); /* e acute */
+    snprintf(xml, sizeof xml,
+             "<skeleton><bones><bone id='0' name='%s'><position x='0' y='0' z='0'/>"
+             "<rotation angle='0'><axis x='1' y='0' z='0'/></rotation></bone></bones>"
+             "<bonehierarchy><boneparent bone='%s' parent='nobody'/></bonehierarchy></skeleton>",
+             name, name);
+    char err[512] = "";
+    sc_skeleton *s = NULL;
+    CHECK(sc_skeleton_parse_xml(xml, strlen(xml), "u.xml", NULL, &s, err, sizeof err) ==
+          SC_ERR_INVALID);
+    CHECK(strstr(err, "unknown parent") != NULL);
+    CHECKF(utf8_ok(err), "message is not UTF-8: %s", err);
+    /* and a buffer that cuts inside a character */
+    char small[48];
+    CHECK(sc_skeleton_parse_xml(xml, strlen(xml), "u.xml", NULL, &s, small, sizeof small) ==
+          SC_ERR_INVALID);
+    CHECK(utf8_ok(small));
+    CHECK(s == NULL);
+}
+
 #define BONE(id, name, x)                                                                          \
     "<bone id=\"" id "\" name=\"" name "\">\n<position x=\"" x "\" y=\"0\" z=\"0\"/>\n"            \
     "<rotation angle=\"0\"><axis x=\"1\" y=\"0\" z=\"0\"/></rotation>\n</bone>\n"
@@ -520,6 +566,15 @@ static void check_errors(void)
         "<!ENTITY f \"&e;&e;&e;&e;&e;&e;&e;&e;&e;&e;&e;&e;&e;&e;&e;&e;\">\n"
         "]>\n<skeleton>\n<bones>\n<bone id=\"0\" name=\"&f;\">\n</bone></bones></skeleton>",
         SC_ERR_PARSE, "bad.xml:", "");
+
+    /* names from the file cannot break the one-line message */
+    expect_error(
+        "<skeleton>\n<bones>\n" BONE(
+            "0", "a",
+            "0") "</bones>\n<bonehierarchy>\n"
+                 "<boneparent bone=\"x&#10;y\" parent=\"a\"/>\n</bonehierarchy></skeleton>",
+        SC_ERR_INVALID, "bad.xml:9: ", "unknown bone \"x y\"");
+    check_utf8_truncation();
 
     /* the default source name, a NULL error buffer and a tiny one */
     sc_skeleton *s = NULL;
