@@ -274,8 +274,9 @@ static int find_fault(const sc_attributes *a, attr_fault *f)
     if ((unsigned)a->gait >= SC_GAIT_COUNT)
         return set_fault(f, FAULT_GAIT, 0, -1, -1, -1, "unknown gait %d", (int)a->gait);
     if (gait_leg_counts[a->gait] != a->leg_count)
-        return set_fault(f, FAULT_GAIT, 0, -1, -1, -1, "\"%s\" is a %d-leg gait but legs is %d",
-                         gait_names[a->gait], gait_leg_counts[a->gait], a->leg_count);
+        return set_fault(f, FAULT_GAIT, 0, -1, -1, -1,
+                         "\"%s\" is a gait for %d legs, but legs is %d", gait_names[a->gait],
+                         gait_leg_counts[a->gait], a->leg_count);
     for (int l = 0; l < a->leg_count; l++) {
         const sc_leg_attr *leg = &a->legs[l];
         char expected[SC_ATTR_NAME_MAX];
@@ -1075,8 +1076,8 @@ static sc_status get_numbers(parse_ctx *c, int tok, int count, double *out)
         return fail_tok(c, SC_ERR_PARSE, tok, "expected an array of %d numbers, got %s", count,
                         type_name(c, tok));
     if (t->size != count)
-        return fail_tok(c, SC_ERR_PARSE, tok, "expected an array of %d numbers, got %d elements",
-                        count, t->size);
+        return fail_tok(c, SC_ERR_PARSE, tok, "expected an array of %d numbers, got %d element%s",
+                        count, t->size, t->size == 1 ? "" : "s");
     /* elements are read in order and the first non-number stops, so tok + 1 + i is element i */
     for (int i = 0; i < count; i++) {
         sc_status st = get_number(c, tok + 1 + i, &out[i]);
