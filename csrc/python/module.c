@@ -637,79 +637,52 @@ static int dict_steal(PyObject *dict, const char *key, PyObject *value)
     return rc;
 }
 
-/* returns a list [x, y, z] as in the preset JSON */
-static PyObject *vec3_list(sc_vec3 v)
-{
-    return Py_BuildValue("[ddd]", v.x, v.y, v.z);
-}
-
-/* the preset JSON of one joint */
+/* the preset JSON of one joint: {"axis": [x, y, z], "limits": [min, max], "stiffness": s} */
 static PyObject *joint_attr_dict(const sc_joint_attr *joint)
 {
-    PyObject *dict = PyDict_New();
-    if (!dict)
-        return NULL;
-    if (dict_steal(dict, "axis", vec3_list(joint->axis)) < 0 ||
-        dict_steal(dict, "limit_min", PyFloat_FromDouble(joint->limit_min)) < 0 ||
-        dict_steal(dict, "limit_max", PyFloat_FromDouble(joint->limit_max)) < 0 ||
-        dict_steal(dict, "stiffness", PyFloat_FromDouble(joint->stiffness)) < 0) {
-        Py_DECREF(dict);
-        return NULL;
-    }
-    return dict;
+    return Py_BuildValue("{s:[ddd],s:[dd],s:d}", "axis", joint->axis.x, joint->axis.y,
+                         joint->axis.z, "limits", joint->limit_min, joint->limit_max, "stiffness",
+                         joint->stiffness);
 }
 
-/* the preset JSON of one leg, every value spelled out */
+/* the preset JSON of one leg with every value spelled out: MaxStride, MaxHeight, joints */
 static PyObject *leg_attr_dict(const sc_leg_attr *leg)
 {
-    PyObject *dict = PyDict_New(), *joints;
-    if (!dict)
+    PyObject *dict, *joints = PyDict_New();
+    if (!joints)
         return NULL;
-    if (dict_steal(dict, "max_stride", PyFloat_FromDouble(leg->max_stride)) < 0 ||
-        dict_steal(dict, "max_height", PyFloat_FromDouble(leg->max_height)) < 0)
-        goto fail;
-    joints = PyDict_New();
-    if (dict_steal(dict, "joints", joints) < 0)
-        goto fail;
-    for (int j = 0; j < leg->joint_count; j++) {
-        if (dict_steal(joints, leg->joints[j].segment, joint_attr_dict(&leg->joints[j])) < 0)
-            goto fail;
+    for (int j = 0; j < leg->joint_count && j < SC_MAX_LEG_JOINTS; j++) {
+        if (dict_steal(joints, leg->joints[j].segment, joint_attr_dict(&leg->joints[j])) < 0) {
+            Py_DECREF(joints);
+            return NULL;
+        }
     }
+    dict = Py_BuildValue("{s:d,s:d,s:N}", "MaxStride", leg->max_stride, "MaxHeight",
+                         leg->max_height, "joints", joints);
     return dict;
-fail:
-    Py_DECREF(dict);
-    return NULL;
 }
 
 static PyObject *attributes_to_dict(PyObject *self, PyObject *unused)
 {
     const sc_attributes *a = &((AttributesObject *)self)->attributes;
-    PyObject *dict = PyDict_New(), *per_leg;
+    PyObject *per_leg = PyDict_New();
     (void)unused;
-    if (!dict)
+    if (!per_leg)
         return NULL;
-    if (dict_steal(dict, "species", str_from_core(a->species)) < 0 ||
-        dict_steal(dict, "leg_count", PyLong_FromLong(a->leg_count)) < 0 ||
-        dict_steal(dict, "gait", PyUnicode_FromString(sc_gait_name(a->gait))) < 0 ||
-        dict_steal(dict, "max_speed", PyFloat_FromDouble(a->max_speed)) < 0 ||
-        dict_steal(dict, "init_elev", PyFloat_FromDouble(a->init_elev)) < 0 ||
-        dict_steal(dict, "init_duration", PyFloat_FromDouble(a->init_duration)) < 0 ||
-        dict_steal(dict, "init_orient_sens", PyFloat_FromDouble(a->init_orient_sens)) < 0 ||
-        dict_steal(dict, "init_orient_bias", PyFloat_FromDouble(a->init_orient_bias)) < 0 ||
-        dict_steal(dict, "orient_damping", PyFloat_FromDouble(a->orient_damping)) < 0 ||
-        dict_steal(dict, "body_mass", PyFloat_FromDouble(a->body_mass)) < 0)
-        goto fail;
-    per_leg = PyDict_New();
-    if (dict_steal(dict, "per_leg", per_leg) < 0)
-        goto fail;
+    /* fully expanded: no leg_defaults, every leg under per_leg with all of its values */
     for (int i = 0; i < a->leg_count && i < SC_MAX_LEGS; i++) {
-        if (dict_steal(per_leg, a->legs[i].name, leg_attr_dict(&a->legs[i])) < 0)
-            goto fail;
+        if (dict_steal(per_leg, a->legs[i].name, leg_attr_dict(&a->legs[i])) < 0) {
+            Py_DECREF(per_leg);
+            return NULL;
+        }
     }
-    return dict;
-fail:
-    Py_DECREF(dict);
-    return NULL;
+    /* key names of presets/huntsman.json and csrc/src/attributes.c (paper §5.1 spelling) */
+    return Py_BuildValue("{s:N,s:i,s:s,s:d,s:d,s:d,s:d,s:d,s:d,s:d,s:N}", "species",
+                         str_from_core(a->species), "legs", a->leg_count, "gait",
+                         sc_gait_name(a->gait), "MaxSpeed", a->max_speed, "initElev", a->init_elev,
+                         "initDuration", a->init_duration, "initOrientSens", a->init_orient_sens,
+                         "initOrientBias", a->init_orient_bias, "orientDamping", a->orient_damping,
+                         "mass", a->body_mass, "per_leg", per_leg);
 }
 
 static PyObject *attributes_repr(PyObject *self)

@@ -5,6 +5,7 @@ import math
 import pathlib
 import re
 import sys
+import threading
 
 import numpy as np
 import pytest
@@ -210,7 +211,7 @@ def test_skeleton_from_arrays_bad_sizes_and_types():
     with pytest.raises(ValueError, match=r"positions.*9"):
         sc.Skeleton.from_arrays(names, parents, positions[:2], rotations)
     with pytest.raises(ValueError, match=r"rotations.*12"):
-        sc.Skeleton.from_arrays(names, parents, positions, rotations[:, :3])
+        sc.Skeleton.from_arrays(names, parents, positions, rotations[:2])
     with pytest.raises(ValueError, match="parents"):
         sc.Skeleton.from_arrays(names, parents[:2], positions, rotations)
     with pytest.raises(TypeError, match="positions"):
@@ -245,7 +246,7 @@ def test_attributes_load_and_round_trip(path):
     assert attrs.species
     d = attrs.to_dict()
     assert d["species"] == attrs.species
-    assert d["leg_count"] == attrs.leg_count
+    assert d["legs"] == attrs.leg_count
     assert d["gait"] == attrs.gait
     assert len(d["per_leg"]) == attrs.leg_count
     again = sc.Attributes.parse(json.dumps(d))
@@ -279,8 +280,8 @@ def test_attributes_parse_error_has_position():
 
 def test_attributes_parse_bad_value_names_key():
     d = sc.Attributes.load(str(HUNTSMAN_PRESET)).to_dict()
-    d["max_speed"] = -1.0
-    with pytest.raises(sc.ScuttleError, match="max_speed"):
+    d["MaxSpeed"] = -1.0
+    with pytest.raises(sc.ScuttleError, match="MaxSpeed"):
         sc.Attributes.parse(json.dumps(d))
 
 
@@ -514,10 +515,16 @@ def test_world_run_walks_toward_goal():
     assert ((out["leg_flags"] & ~sc.FLAG_STRETCHED) == 0).all()
     assert np.allclose(quat_norms(out["root_rotation"]), 1.0, atol=1e-6)
     assert np.allclose(quat_norms(out["bone_rotations"]), 1.0, atol=1e-6)
-    # the body moved toward the goal and its legs took steps
+    # the body moved toward the goal (2 s at the huntsman's MaxSpeed of 0.2 m/s is at most 0.4 m)
     end = out["root_position"][-1]
-    assert np.linalg.norm(end[:2] - goal[:2]) < np.linalg.norm(start[:2] - goal[:2]) - 0.05
+    approach = np.linalg.norm(start[:2] - goal[:2]) - np.linalg.norm(end[:2] - goal[:2])
+    assert 0.2 < approach <= 0.4 + 1e-6
+    # its legs took steps, and anchored feet stand on the ground plane
     assert (out["leg_states"] == sc.LEG_SWING).any()
+    stance = out["leg_states"] == sc.LEG_STANCE
+    assert stance.any()
+    assert np.allclose(out["contacts"][stance][:, 2], 0.0, atol=1e-4)
+    assert np.allclose(out["contact_normals"][stance], (0.0, 0.0, 1.0), atol=1e-4)
     assert model_legs == 8
     # the last row is the state world.read reports now
     now = world.read(0)
@@ -616,3 +623,29 @@ def test_world_step_without_creatures():
     world = flat_world()
     world.step(1.0 / 60.0)
     world.run(5, 1.0 / 60.0, [])
+
+
+def test_world_run_releases_the_gil_and_guards_the_world():
+    world = flat_world()
+    world.add_creature(huntsman_model())
+    world.set_steering(0, mode="velocity", velocity=(0.1, 0.0, 0.0))
+    outcome = {"busy": 0, "error": None}
+
+    def run():
+        try:
+            world.run(6000, 1.0 / 60.0, [{"root_position": np.zeros((6000, 3))}])
+        except Exception as exc:  # reported below
+            outcome["error"] = exc
+
+    thread = threading.Thread(target=run)
+    thread.start()
+    # this thread keeps running Python while the other is inside run(); the world refuses it
+    while thread.is_alive():
+        try:
+            world.creature_count  # holds the GIL throughout, so never blocks the run
+        except RuntimeError:
+            outcome["busy"] += 1
+    thread.join()
+    assert outcome["error"] is None
+    assert outcome["busy"] > 0
+    world.step(1.0 / 60.0)
