@@ -72,6 +72,9 @@ test_fuzz() {
     done
 }
 
+# everything below uses Debian's toolchain and python (the one Blender runs)
+PATH=$(clean_path)
+export PATH
 install_packages
 build
 case "$MODE" in

@@ -15,6 +15,8 @@
 #define PUSH_TAU 0.12
 /* a leg is stretched past this share of its reach (limb integrity) */
 #define STRETCH_LIMIT 0.92
+/* ... or when IK leaves its foot this share of the leg's length off the target */
+#define UNREACHABLE_SHARE 0.002
 
 double sc_creature_random(sc_creature *c)
 {
@@ -253,9 +255,10 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         if (sim->state == SC_LEG_STANCE &&
             ((sim->flags & SC_FLAG_STRETCHED) || (!walking && sc_reflex_stance(c, i, position, rotation))))
             sim->pending = 1;
-        /* a leg lifts only if at least half stay anchored and no neighbour is in the air */
+        /* a leg lifts only if at least half stay anchored and, unless it is stretched, no
+           neighbour is in the air */
         if (sim->pending && sim->state == SC_LEG_STANCE && (anchored_count(c) - 1) * 2 >= n &&
-            !neighbour_swinging(c, i))
+            ((sim->flags & SC_FLAG_STRETCHED) || !neighbour_swinging(c, i)))
             start_stride(c, env, i, position, rotation,
                          walking ? c->step_duration : a->init_duration * c->time_scale);
     }
@@ -267,6 +270,7 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         sim->previous = sc_physics_position(env->physics, sim->body);
         if (sim->state != SC_LEG_SWING)
             continue;
+        sim->unreachable = 0;
         swinging++;
         double next = (sim->elapsed + dt) / sim->duration;
         sc_vec3 goal = path_point(sim, next, up);
@@ -355,16 +359,15 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                 anchor(c, env, i, point, normal);
                 orient = 1;
             } else if (found < 0) {
-                sc_vec3 rest = v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].rest_foot_body, c->scale)));
-                sc_physics_set_position(env->physics, sim->body, v3_madd(rest, up, c->foot_radius));
-                sim->search_probe = 0;
-                sim->contact = rest;
+                /* give up: retract toward the rest place with a fresh stride */
+                start_stride(c, env, i, position, rotation, m->attributes.init_duration * c->time_scale);
             }
         }
         /* limb integrity: flag a leg whose foot is nearly out of reach of its coxa */
         sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
         double reach = m->legs[i].reach * c->scale;
-        if (sim->state == SC_LEG_STANCE && v3_dist(coxa, sim->contact) > STRETCH_LIMIT * reach)
+        if (sim->state == SC_LEG_STANCE &&
+            (sim->unreachable || v3_dist(coxa, sim->contact) > STRETCH_LIMIT * reach))
             sim->flags |= SC_FLAG_STRETCHED;
         else
             sim->flags &= ~SC_FLAG_STRETCHED;
@@ -392,7 +395,10 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
         sc_vec3 parent_pos = v3_add(position, quat_rotate(root_rotation, v3_scale(rel, c->scale)));
         sc_quat parent_rot = quat_mul(root_rotation, rel_rot);
         sc_vec3 target = foot_of(c, env, i, up);
-        sc_ik_solve_leg(m, i, &parent_pos, &parent_rot, c->scale, &target, &def, c->legs[i].angles, NULL);
+        sc_ik_result result;
+        sc_ik_solve_leg(m, i, &parent_pos, &parent_rot, c->scale, &target, &def, c->legs[i].angles,
+                        &result);
+        c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
         for (int j = 0; j < leg->info.joint_count; j++) {
             sc_quat q = quat_axis_angle(leg->joints[j].axis_bone, c->legs[i].angles[j]);
             double *out = c->bone_rotations + 4 * leg->joints[j].bone;

@@ -66,6 +66,9 @@ static int solve3(const double a[3][3], const double b[3], double x[3])
 
 static double clamp(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
+static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_quat parent_rot,
+                               double scale, sc_vec3 target, const sc_ik_def *def, double *angles);
+
 sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *parent_position,
                           const sc_quat *parent_rotation, double scale, const sc_vec3 *target,
                           const sc_ik_def *def, double *angles, sc_ik_result *out)
@@ -77,6 +80,27 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
         def = &defaults;
     const sc_model_leg *leg = &model->legs[leg_index];
     int n = leg->info.joint_count;
+    sc_ik_result result = solve_from(leg, *parent_position, *parent_rotation, scale, *target, def, angles);
+    /* a warm start can sit in a corner of the limits: try once more from the rest pose */
+    if (result.error > def->tolerance * leg->info.length * scale) {
+        double fresh[SC_MAX_LEG_JOINTS] = {0};
+        sc_ik_result retry = solve_from(leg, *parent_position, *parent_rotation, scale, *target, def, fresh);
+        if (retry.error < result.error) {
+            result = retry;
+            for (int j = 0; j < n; j++)
+                angles[j] = fresh[j];
+        }
+    }
+    if (out)
+        *out = result;
+    return SC_OK;
+}
+
+/* one damped least squares solve from the given angles */
+static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_quat parent_rot,
+                               double scale, sc_vec3 target, const sc_ik_def *def, double *angles)
+{
+    int n = leg->info.joint_count;
     double length = leg->info.length * scale;
     double lambda = def->damping * length;
     double tolerance = def->tolerance * length;
@@ -86,9 +110,8 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
                           leg->joints[j].upper);
 
     sc_ik_result result = {0};
-    sc_vec3 end = chain_pose(leg, *parent_position, *parent_rotation, scale, angles, joint_pos,
-                             joint_axis);
-    sc_vec3 error = v3_sub(*target, end);
+    sc_vec3 end = chain_pose(leg, parent_pos, parent_rot, scale, angles, joint_pos, joint_axis);
+    sc_vec3 error = v3_sub(target, end);
     int iteration = 0;
     for (; iteration < def->max_iterations && v3_len(error) > tolerance; iteration++) {
         /* jacobian columns; a joint held at a limit and pushed further drops out */
@@ -130,16 +153,13 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
             angles[j] = clamp(angles[j] + clamp(step, -0.5, 0.5), leg->joints[j].lower,
                               leg->joints[j].upper);
         }
-        end = chain_pose(leg, *parent_position, *parent_rotation, scale, angles, joint_pos,
-                         joint_axis);
-        error = v3_sub(*target, end);
+        end = chain_pose(leg, parent_pos, parent_rot, scale, angles, joint_pos, joint_axis);
+        error = v3_sub(target, end);
     }
     result.error = v3_len(error);
     result.iterations = iteration;
     for (int j = 0; j < n; j++)
         result.at_limit += angles[j] <= leg->joints[j].lower + 1e-9 ||
                            angles[j] >= leg->joints[j].upper - 1e-9;
-    if (out)
-        *out = result;
-    return SC_OK;
+    return result;
 }

@@ -236,10 +236,46 @@ static int find_bone(const sc_skeleton *s, const char *name)
     return -1;
 }
 
-/* bone's direction at rest: its +Y axis, along which OGRE and Blender bones point */
+/* bone's direction at rest: toward its first child, or from its parent for a leaf */
 static sc_vec3 bone_direction(const sc_model *m, int bone)
 {
-    return quat_rotate(m->rest_world_rot[bone], v3(0, 1, 0));
+    int child = -1;
+    if (child_count(&m->skeleton, bone, &child) > 0)
+        return v3_norm(v3_sub(m->rest_world_pos[child], m->rest_world_pos[bone]));
+    int parent = m->skeleton.bones[bone].parent;
+    if (parent < 0)
+        return v3(0, 0, 0);
+    return v3_norm(v3_sub(m->rest_world_pos[bone], m->rest_world_pos[parent]));
+}
+
+/* unit normal of the plane that best fits points (smallest principal axis), 0 if degenerate */
+static int fit_normal(const sc_vec3 *points, int count, sc_vec3 *normal)
+{
+    sc_vec3 mean = v3(0, 0, 0);
+    for (int i = 0; i < count; i++)
+        mean = v3_add(mean, points[i]);
+    mean = v3_scale(mean, 1.0 / count);
+    double c[3][3] = {{0}};
+    for (int i = 0; i < count; i++) {
+        sc_vec3 d = v3_sub(points[i], mean);
+        double v[3] = {d.x, d.y, d.z};
+        for (int r = 0; r < 3; r++)
+            for (int k = 0; k < 3; k++)
+                c[r][k] += v[r] * v[k];
+    }
+    /* power iteration on trace(C) I - C, whose largest eigenvector is C's smallest */
+    double trace = c[0][0] + c[1][1] + c[2][2];
+    if (!(trace > 0))
+        return 0;
+    sc_vec3 n = v3(0.31, 0.52, 0.79);
+    for (int it = 0; it < 200; it++) {
+        double v[3] = {n.x, n.y, n.z}, w[3];
+        for (int r = 0; r < 3; r++)
+            w[r] = trace * v[r] - (c[r][0] * v[0] + c[r][1] * v[1] + c[r][2] * v[2]);
+        n = v3_norm(v3(w[0], w[1], w[2]));
+    }
+    *normal = n;
+    return v3_len(n) > 0.5;
 }
 
 /* forward from the rig: a head bone points forward, an abdomen bone backward */
@@ -376,8 +412,9 @@ static void compute_hull(sc_model *m)
     double floor_z = -0.6 * m->rest_elevation;
     if (lo.z < floor_z)
         lo.z = floor_z;
-    if (hi.z < lo.z + 1e-4)
-        hi.z = lo.z + 1e-4;
+    /* ODE needs the body origin inside its hull */
+    lo = v3(fmin(lo.x, -1e-4), fmin(lo.y, -1e-4), fmin(lo.z, -1e-4));
+    hi = v3(fmax(hi.x, 1e-4), fmax(hi.y, 1e-4), fmax(hi.z, 1e-4));
     m->hull_count = 8;
     for (int k = 0; k < 8; k++)
         m->hull[k] = v3(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
@@ -458,14 +495,24 @@ sc_status sc_model_compile(const sc_skeleton *skeleton, const sc_attributes *att
         }
     }
 
-    /* up: given, or away from the feet */
+    /* up: given, or the normal of the plane the rest feet stand on, pointing at the body */
     sc_vec3 root_pos = m->rest_world_pos[m->root];
-    sc_vec3 feet = v3(0, 0, 0);
-    for (int i = 0; i < count; i++)
-        feet = v3_add(feet, m->rest_world_pos[cands[i].chain[cands[i].length - 1]]);
+    sc_vec3 feet = v3(0, 0, 0), foot_points[SC_MAX_LEGS];
+    for (int i = 0; i < count; i++) {
+        foot_points[i] = m->rest_world_pos[cands[i].chain[cands[i].length - 1]];
+        feet = v3_add(feet, foot_points[i]);
+    }
     feet = v3_scale(feet, 1.0 / count);
-    sc_vec3 up = v3_len(def->up) > 0 ? v3_norm(def->up) : v3_norm(v3_sub(root_pos, feet));
-    if (v3_len(up) < 0.5) {
+    sc_vec3 up;
+    if (v3_len(def->up) > 0) {
+        up = v3_norm(def->up);
+    } else if (fit_normal(foot_points, count, &up)) {
+        if (v3_dot(up, v3_sub(root_pos, feet)) < 0)
+            up = v3_scale(up, -1);
+    } else {
+        up = v3(0, 0, 0);
+    }
+    if (v3_len(up) < 0.5 || v3_dot(up, v3_sub(root_pos, feet)) <= 0) {
         sc_fail(SC_ERR_INVALID, err, err_len,
                 "cannot tell the creature's up axis: the feet are not below the body; give it explicitly");
         sc_model_free(m);

@@ -32,6 +32,7 @@ struct sc_physics {
     int body_count;
     dBodyID *bodies;
     physics_hull *hulls; /* one per body slot, used by hull bodies */
+    unsigned long random_seed; /* this world's state of ODE's solver randomisation */
     int mesh_count;
     physics_mesh meshes[PHYSICS_MAX_MESHES];
 };
@@ -264,9 +265,13 @@ static void near_callback(void *data, dGeomID a, dGeomID b)
 
 void sc_physics_step(sc_physics *p, double dt)
 {
+    /* ODE's quick step shuffles constraints with one process-wide generator: give each world its
+       own stream so that worlds stay deterministic whatever else the process steps */
+    dRandSetSeed(p->random_seed);
     dSpaceCollide(p->space, p, near_callback);
     dWorldQuickStep(p->world, dt);
     dJointGroupEmpty(p->contacts);
+    p->random_seed = dRandGetSeed();
 }
 
 void sc_physics_free(sc_physics *p)

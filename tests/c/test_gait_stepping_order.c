@@ -39,7 +39,7 @@ int main(void)
     /* ripple: back to front on each side, the sides half a cycle apart */
     CHECK(sc_gait_table_make(SC_GAIT_RIPPLE, 6, &t, err, sizeof err) == SC_OK);
     CHECK(fmod(t.offset[1] - t.offset[2] + 1, 1) > 0 && fmod(t.offset[0] - t.offset[1] + 1, 1) > 0);
-    CHECK(fabs(fmod(t.offset[3] - t.offset[0] + 1.5, 1) - 0.5) < 1e-9);
+    CHECK(fabs(fmod(t.offset[3] - t.offset[0] + 2.0, 1) - 0.5) < 1e-9);
     check_support(&t, 4, "ripple");
 
     /* alternating tetrapods: L1 R2 L3 R4, then R1 L2 R3 L4 */
