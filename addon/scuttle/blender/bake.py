@@ -1,0 +1,519 @@
+"""The bake: read the creature and the scene, step the core, write a new take.
+
+Three phases, so that bad input changes nothing: ``prepare`` reads and validates everything and
+builds the core's world (Blender untouched), ``simulate`` steps the core into numpy arrays, and
+``write_take`` is the only part that modifies the file.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import bpy
+import numpy as np
+
+from ..io import extension, presets, rig, steering, takes
+from ..io.report import build_report, write_report
+from . import armature as arm
+from . import compat, creature as creature_mod, keyframes, scene as scene_mod
+from .properties import attributes_to_settings
+
+ProgressFn = Callable[[int, int], None]
+
+
+class BakeError(ValueError):
+    """Any problem found before or during a bake; the message names what was wrong."""
+
+
+@dataclass
+class BakeOptions:
+    """Overrides of the settings stored on the armature (None: use the stored one)."""
+
+    attributes: dict | None = None
+    attributes_source: str = "attributes"
+    environment: bpy.types.Collection | None = None
+    use_environment_setting: bool = True
+    steering: str | None = None          # "GOAL", "PATH", "VELOCITY", "IDLE"
+    goal_object: bpy.types.Object | None = None
+    goal_point: tuple | None = None
+    path: bpy.types.Object | None = None
+    speed: float | None = None
+    arrive_radius: float | None = None
+    heading: float | None = None         # degrees
+    start: tuple | None = None
+    frame_start: int | None = None
+    frame_end: int | None = None
+    fps: float | None = None
+    seed: int | None = None
+    substeps: int = 4
+
+
+@dataclass
+class Prepared:
+    """Everything a bake needs, validated; the core's world already built."""
+
+    core: Any
+    armature: bpy.types.Object
+    creature: creature_mod.Creature
+    environment: scene_mod.Environment
+    world: Any
+    creature_id: int
+    frame_start: int
+    frame_end: int
+    fps: float
+    seed: int
+    scale: float
+    start: tuple
+    heading: float
+    steering: dict
+    goals: np.ndarray | None
+    follower: steering.PathFollower | None
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def steps(self) -> int:
+        """Number of simulation steps (frames after the first)."""
+        return self.frame_end - self.frame_start
+
+
+@dataclass
+class Simulation:
+    """Per-frame outputs of a bake, row 0 being the start frame."""
+
+    frames: np.ndarray
+    outputs: dict
+    seconds: float
+
+
+def _is_static(obj: bpy.types.Object) -> bool:
+    # an object whose world location cannot change over time: no animation, drivers or
+    # constraints on it or on any parent
+    while obj is not None:
+        anim = obj.animation_data
+        if anim is not None and (anim.action is not None or len(anim.drivers)
+                                 or len(anim.nla_tracks)):
+            return False
+        if len(obj.constraints):
+            return False
+        if obj.parent_type not in ("OBJECT",) and obj.parent is not None:
+            return False
+        obj = obj.parent
+    return True
+
+
+def sample_world_locations(context: bpy.types.Context, obj: bpy.types.Object,
+                           frames: range) -> np.ndarray:
+    """World location of obj at each frame; restores the current frame afterwards."""
+    if _is_static(obj):
+        loc = np.array(obj.matrix_world.translation, dtype=np.float64)
+        return np.tile(loc, (len(frames), 1))
+    scene = context.scene
+    current, subframe = scene.frame_current, scene.frame_subframe
+    out = np.empty((len(frames), 3))
+    try:
+        for i, frame in enumerate(frames):
+            scene.frame_set(frame)
+            out[i] = tuple(obj.matrix_world.translation)
+    finally:
+        scene.frame_set(current, subframe=subframe)
+    return out
+
+
+def path_points(context: bpy.types.Context, curve: bpy.types.Object) -> np.ndarray:
+    """The curve evaluated as a polyline in world space (its first spline)."""
+    depsgraph = context.evaluated_depsgraph_get()
+    evaluated = curve.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    try:
+        count = len(mesh.vertices) if mesh is not None else 0
+        if count < 2:
+            raise BakeError(f"path '{curve.name}' has fewer than two points")
+        co = np.empty(count * 3, dtype=np.float32)
+        mesh.vertices.foreach_get("co", co)
+        matrix = np.array(evaluated.matrix_world, dtype=np.float64)
+        pts = co.reshape(-1, 3).astype(np.float64) @ matrix[:3, :3].T + matrix[:3, 3]
+        # keep the first connected run: vertices follow the spline order
+        edges = np.empty(len(mesh.edges) * 2, dtype=np.int32)
+        mesh.edges.foreach_get("vertices", edges)
+        edges = edges.reshape(-1, 2)
+        if len(edges):
+            run = [int(edges[0, 0])]
+            for a, b in edges:
+                if a == run[-1]:
+                    run.append(int(b))
+                elif len(run) > 1:
+                    break
+            pts = pts[run] if len(run) >= 2 else pts
+    finally:
+        evaluated.to_mesh_clear()
+    return pts
+
+
+def check_writable_blend(path: str) -> None:
+    """BakeError unless a .blend can be written at path (directory exists and is writable, an
+    existing file is writable)."""
+    import os
+    if not path.endswith(".blend"):
+        raise BakeError(f"output file {path} must end in .blend")
+    directory = os.path.dirname(os.path.abspath(path)) or "."
+    if not os.path.isdir(directory):
+        raise BakeError(f"cannot write {path}: directory {directory} does not exist")
+    if os.path.exists(path):
+        if os.path.isdir(path) or not os.access(path, os.W_OK):
+            raise BakeError(f"cannot write {path}: the file is not writable")
+    elif not os.access(directory, os.W_OK):
+        raise BakeError(f"cannot write {path}: directory {directory} is not writable")
+
+
+def _heading_of(armature: bpy.types.Object, forward_local: tuple, normal: np.ndarray) -> float:
+    # the armature's facing as a heading in degrees about the surface normal
+    rot = np.array(armature.matrix_world.to_3x3().normalized(), dtype=np.float64)
+    forward = rot @ np.asarray(forward_local, dtype=np.float64)
+    x0 = steering.heading_direction(normal, 0.0)
+    y0 = np.cross(normal / np.linalg.norm(normal), x0)
+    return math.degrees(math.atan2(float(forward @ y0), float(forward @ x0)))
+
+
+def prepare(context: bpy.types.Context, armature: bpy.types.Object,
+            options: BakeOptions | None = None) -> Prepared:
+    """Reads and validates everything and builds the core's world; changes nothing in Blender."""
+    options = options or BakeOptions()
+    try:
+        core = extension.load()
+    except extension.ExtensionMissing as exc:
+        raise BakeError(str(exc)) from None
+    if armature is None or armature.type != "ARMATURE":
+        raise BakeError("select the creature's armature (the active object is "
+                        + (f"'{armature.name}', a {armature.type.lower()})" if armature else "none)"))
+    settings = armature.scuttle
+    scene = context.scene
+
+    # frames and time step
+    start = options.frame_start if options.frame_start is not None else (
+        scene.frame_start if settings.use_scene_range else settings.frame_start)
+    end = options.frame_end if options.frame_end is not None else (
+        scene.frame_end if settings.use_scene_range else settings.frame_end)
+    try:
+        steering.check_frame_range(int(start), int(end))
+    except ValueError as exc:
+        raise BakeError(str(exc)) from None
+    fps = options.fps if options.fps is not None else scene.render.fps / scene.render.fps_base
+    if not (fps > 0 and math.isfinite(fps)):
+        raise BakeError(f"fps must be > 0, got {fps}")
+    seed = int(options.seed if options.seed is not None else settings.seed)
+    if seed < 0:
+        raise BakeError(f"seed must be >= 0, got {seed}")
+
+    # creature
+    try:
+        scale = arm.uniform_scale(armature)
+        creature = creature_mod.build(core, armature, options.attributes, options.attributes_source)
+    except (creature_mod.CreatureError, ValueError) as exc:
+        raise BakeError(str(exc)) from None
+
+    # steering inputs, checked before the scene is read
+    mode = options.steering or settings.steering
+    goal_object = options.goal_object
+    goal_point = options.goal_point
+    if mode == "GOAL" and goal_object is None and goal_point is None:
+        goal_object = settings.goal_object
+        if goal_object is None:
+            goal_point = tuple(settings.goal_point)
+    if mode == "GOAL" and goal_object is not None and goal_object == armature:
+        raise BakeError(f"goal object '{goal_object.name}' is the creature itself")
+    if mode == "GOAL" and goal_point is not None:
+        goal_point = tuple(float(v) for v in goal_point)
+        if len(goal_point) != 3 or not all(math.isfinite(v) for v in goal_point):
+            raise BakeError(f"goal {goal_point} is not a finite X,Y,Z point")
+    curve = options.path if options.path is not None else settings.path
+    if mode == "PATH" and (curve is None or curve.type != "CURVE"):
+        raise BakeError("path steering needs a curve object" +
+                        (f" ('{curve.name}' is a {curve.type.lower()})" if curve is not None else ""))
+    speed = float(options.speed if options.speed is not None else settings.speed)
+    if speed < 0 or not math.isfinite(speed):
+        raise BakeError(f"speed must be >= 0, got {speed}")
+    mean_leg = float(np.mean(creature.leg_lengths)) * scale
+    arrive = float(options.arrive_radius if options.arrive_radius is not None
+                   else settings.arrive_radius)
+    if arrive <= 0:
+        arrive = mean_leg / 3.0
+
+    # environment
+    collection = options.environment if not options.use_environment_setting else (
+        options.environment or settings.environment)
+    exclude = {o for o in (goal_object, curve) if o is not None}
+    try:
+        env = scene_mod.read_environment(context, armature, collection, exclude)
+    except scene_mod.EnvironmentError_ as exc:
+        raise BakeError(str(exc)) from None
+
+    # the core's world
+    world = core.World(substeps=int(options.substeps), max_creatures=4)
+    try:
+        for mesh in env.meshes:
+            world.add_mesh(np.ascontiguousarray(mesh.positions, np.float64),
+                           np.ascontiguousarray(mesh.triangles, np.int32))
+        world.commit()
+    except core.ScuttleError as exc:
+        raise BakeError(f"environment ({env.label}): {exc}") from None
+
+    start_point = options.start if options.start is not None else tuple(
+        armature.matrix_world.translation)
+    near = world.nearest_surface(tuple(float(v) for v in start_point), 1.0e6)
+    if near is None:
+        raise BakeError(f"no surface near the start point {tuple(round(v, 4) for v in start_point)}")
+    normal = np.asarray(near[1], dtype=np.float64)
+    if options.heading is not None:
+        heading = float(options.heading)
+    elif settings.use_heading:
+        heading = math.degrees(settings.heading)
+    else:
+        heading = _heading_of(armature, creature.model.body_frame()["forward"], normal)
+    try:
+        cid = world.add_creature(creature.model, position=tuple(float(v) for v in start_point),
+                                 heading=heading, scale=scale, seed=seed)
+    except core.ScuttleError as exc:
+        raise BakeError(f"placing '{armature.name}': {exc}") from None
+
+    frames = range(int(start) + 1, int(end) + 1)
+    goals = None
+    follower = None
+    steer: dict[str, Any] = {"mode": mode}
+    try:
+        if mode == "GOAL":
+            if goal_object is not None:
+                samples = sample_world_locations(context, goal_object, frames)
+                steer.update(goal_object=goal_object.name, speed=speed, arrive_radius=arrive)
+                if np.all(samples == samples[:1]):
+                    steer["goal"] = [float(v) for v in samples[0]]
+                else:
+                    goals = np.ascontiguousarray(samples, np.float64)
+                world.set_steering(cid, mode="goal", goal=tuple(samples[0]), speed=speed,
+                                   arrive_radius=arrive)
+            else:
+                steer.update(goal=list(goal_point), speed=speed, arrive_radius=arrive)
+                world.set_steering(cid, mode="goal", goal=goal_point, speed=speed,
+                                   arrive_radius=arrive)
+        elif mode == "PATH":
+            pts = path_points(context, curve)
+            try:
+                follower = steering.PathFollower(pts, lookahead=max(mean_leg, 1e-3))
+            except ValueError as exc:
+                raise BakeError(f"path '{curve.name}': {exc}") from None
+            steer.update(path=curve.name, speed=speed, arrive_radius=arrive)
+            first = follower.goal(np.asarray(start_point, dtype=np.float64))
+            world.set_steering(cid, mode="goal", goal=tuple(first), speed=speed,
+                               arrive_radius=arrive)
+        elif mode == "VELOCITY":
+            cruise = speed if speed > 0 else float(creature.data.get("MaxSpeed", 0.0))
+            direction = steering.heading_direction(tuple(normal), heading)
+            velocity = tuple(float(v) for v in direction * cruise)
+            steer.update(velocity=list(velocity), heading=heading, speed=cruise)
+            world.set_steering(cid, mode="velocity", velocity=velocity)
+        elif mode == "IDLE":
+            world.set_steering(cid, mode="idle")
+        else:
+            raise BakeError(f"unknown steering mode '{mode}'")
+    except core.ScuttleError as exc:
+        raise BakeError(f"steering: {exc}") from None
+
+    meta = {
+        "armature": armature.name, "species": creature.data.get("species", "creature"),
+        "seed": seed, "fps": fps, "frame_start": int(start), "frame_end": int(end),
+        "scale": scale, "start": [float(v) for v in start_point], "heading": heading,
+        "environment": env.label, "triangles": env.triangle_count, "steering": steer,
+        "leg_detection": creature.model.leg_detection, "substeps": int(options.substeps),
+        "scuttle_version": core.__version__,
+    }
+    return Prepared(core, armature, creature, env, world, cid, int(start), int(end), fps, seed,
+                    scale, tuple(float(v) for v in start_point), heading, steer, goals, follower,
+                    meta)
+
+
+def _read_row(world, cid: int, outputs: dict, row: int) -> None:
+    state = world.read(cid)
+    for key, array in outputs.items():
+        array[row] = np.asarray(state[key], dtype=array.dtype).reshape(array.shape[1:])
+
+
+def simulate(prepared: Prepared, progress: ProgressFn | None = None, chunk: int = 24) -> Simulation:
+    """Steps the core over the frame range in chunks, filling per-frame arrays."""
+    core = prepared.core
+    model = prepared.creature.model
+    count = prepared.steps + 1
+    bones, legs = model.bone_count, model.leg_count
+    outputs = {
+        "root_position": np.zeros((count, 3)), "root_rotation": np.zeros((count, 4)),
+        "bone_rotations": np.zeros((count, bones, 4)),
+        "leg_states": np.zeros((count, legs), dtype=np.int32),
+        "leg_flags": np.zeros((count, legs), dtype=np.int32),
+        "targets": np.zeros((count, legs, 3)), "contacts": np.zeros((count, legs, 3)),
+    }
+    began = time.perf_counter()
+    _read_row(prepared.world, prepared.creature_id, outputs, 0)
+    dt = 1.0 / prepared.fps
+    if prepared.follower is not None:
+        chunk = min(chunk, 6)
+    done = 0
+    while done < prepared.steps:
+        n = min(chunk, prepared.steps - done)
+        views = {k: v[1 + done:1 + done + n] for k, v in outputs.items()}
+        goals = None
+        if prepared.goals is not None:
+            goals = [None] * prepared.world.creature_count
+            goals[prepared.creature_id] = np.ascontiguousarray(prepared.goals[done:done + n])
+        if prepared.follower is not None:
+            position = np.asarray(prepared.world.body_state(prepared.creature_id)["position"])
+            goal = prepared.follower.goal(position)
+            prepared.world.set_steering(prepared.creature_id, mode="goal", goal=tuple(goal),
+                                        speed=prepared.steering["speed"],
+                                        arrive_radius=prepared.steering["arrive_radius"])
+        out = [None] * prepared.world.creature_count
+        out[prepared.creature_id] = views
+        try:
+            prepared.world.run(n, dt, out, goals)
+        except core.ScuttleError as exc:
+            raise BakeError(f"simulation failed at frame {prepared.frame_start + done + 1}: "
+                            f"{exc}") from None
+        done += n
+        if progress is not None:
+            progress(done, prepared.steps)
+    for key in ("root_position", "root_rotation", "bone_rotations"):
+        if not np.all(np.isfinite(outputs[key])):
+            bad = int(np.argmax(~np.isfinite(outputs[key]).reshape(count, -1).all(axis=1)))
+            raise BakeError(f"simulation produced a non-finite {key} at frame "
+                            f"{prepared.frame_start + bad}")
+    frames = np.arange(prepared.frame_start, prepared.frame_end + 1, dtype=np.float64)
+    return Simulation(frames, outputs, time.perf_counter() - began)
+
+
+def take_actions(armature: bpy.types.Object) -> list[bpy.types.Action]:
+    """The takes baked for this armature, oldest first."""
+    found = [a for a in bpy.data.actions if a.get("scuttle_armature") == armature.name]
+    found.sort(key=lambda a: int(a.get("scuttle_take", 0)))
+    return found
+
+
+def next_take_number(armature: bpy.types.Object) -> int:
+    """One more than the highest take number baked for this armature (1 for the first)."""
+    numbers = [int(a.get("scuttle_take", 0)) for a in take_actions(armature)]
+    names = [a.name for a in bpy.data.actions if a.get("scuttle_armature") == armature.name]
+    return max([takes.next_take_number(names)] + [n + 1 for n in numbers])
+
+
+def write_take(context: bpy.types.Context, prepared: Prepared, sim: Simulation) -> bpy.types.Action:
+    """Writes a new action ``Take N · species · seed S`` and makes it the armature's active one.
+
+    An action the armature already had (a take or the animator's own) is kept: it gets a fake
+    user and a muted NLA track of its own, so nothing is lost.
+    """
+    armature = prepared.armature
+    creature = prepared.creature
+    species = str(creature.data.get("species") or "creature")
+    number = next_take_number(armature)
+    number, name = takes.unique_take_name(number, species, prepared.seed,
+                                          [a.name for a in bpy.data.actions])
+
+    # core frames -> Blender bone frames (rest * K), then the root's world transform -> its
+    # pose-bone basis in armature space
+    k = arm.bone_axes(armature.data)
+    k_inv = rig.quat_conj(k)
+    root_world = rig.quat_mul(sim.outputs["root_rotation"], np.broadcast_to(k, (len(sim.frames), 4)))
+    rest = armature.data.bones[creature.root_name].matrix_local
+    obj_matrix = np.array(armature.matrix_world, dtype=np.float64)
+    root_loc, root_rot = keyframes.root_basis(obj_matrix, np.array(rest, dtype=np.float64),
+                                              sim.outputs["root_position"], root_world)
+    rotations = {}
+    for index, bone_name in enumerate(creature.names):
+        if bone_name == creature.root_name:
+            rotations[bone_name] = root_rot
+        else:
+            q = sim.outputs["bone_rotations"][:, index]
+            q = rig.quat_mul(rig.quat_mul(np.broadcast_to(k_inv, q.shape), q),
+                             np.broadcast_to(k, q.shape))
+            rotations[bone_name] = rig.quat_normalize(q)
+
+    anim = armature.animation_data or armature.animation_data_create()
+    previous = anim.action
+    action = bpy.data.actions.new(name)
+    action.id_root = "OBJECT"
+    keyframes.write_pose_channels(action, armature, sim.frames, creature.root_name, root_loc,
+                                  rotations)
+    action.use_fake_user = True
+    action["scuttle_take"] = number
+    action["scuttle_armature"] = armature.name
+    action["scuttle_species"] = species
+    action["scuttle_seed"] = prepared.seed
+    action["scuttle_attributes"] = presets.dumps(creature.data)
+    action["scuttle_steering"] = json.dumps(prepared.steering, sort_keys=True)
+    action["scuttle_settings"] = json.dumps(
+        {k: prepared.meta[k] for k in ("fps", "frame_start", "frame_end", "scale", "start",
+                                       "heading", "environment", "substeps", "leg_detection",
+                                       "scuttle_version")}, sort_keys=True)
+    action["scuttle_leg_mapping"] = json.dumps(
+        {n: creature.names[b[0]] for n, b in zip(creature.leg_names, creature.leg_bones)},
+        sort_keys=True)
+
+    if previous is not None:
+        compat.push_to_nla(armature, previous, previous.name, previous.frame_range[0])
+    for pose_bone in armature.pose.bones:
+        if pose_bone.name in rotations:
+            pose_bone.rotation_mode = "QUATERNION"
+    compat.assign_action(armature, action)
+    # keep the settings in step with what was baked
+    attributes_to_settings(creature.data, armature.scuttle)
+    creature_mod.store_mapping(armature, creature)
+    return action
+
+
+def report_dict(prepared: Prepared, sim: Simulation, action_name: str | None) -> dict:
+    """The bake report (per frame and leg: state, target node, contact point)."""
+    meta = dict(prepared.meta)
+    meta["take"] = action_name
+    meta["simulation_seconds"] = round(sim.seconds, 4)
+    meta["leg_lengths"] = [round(v * prepared.scale, 6) for v in prepared.creature.leg_lengths]
+    return build_report(meta, [int(f) for f in sim.frames], prepared.creature.leg_names,
+                        sim.outputs)
+
+
+def write_report_file(path: str, prepared: Prepared, sim: Simulation, action_name: str | None) -> None:
+    """Writes the report JSON; BakeError when the path is not writable."""
+    try:
+        write_report(path, report_dict(prepared, sim, action_name))
+    except OSError as exc:
+        raise BakeError(f"cannot write report {path}: {exc.strerror}") from None
+
+
+def console_progress(label: str) -> ProgressFn:
+    """A progress line for background mode (one line, rewritten in place on a terminal)."""
+    tty = sys.stdout.isatty()
+    last = [-1]
+
+    def show(done: int, total: int) -> None:
+        percent = int(100 * done / max(total, 1))
+        if tty:
+            sys.stdout.write(f"\r{label}: frame {done}/{total} ({percent}%)")
+            if done >= total:
+                sys.stdout.write("\n")
+            sys.stdout.flush()
+        elif percent // 10 != last[0] // 10 or done >= total:
+            print(f"{label}: frame {done}/{total} ({percent}%)", flush=True)
+        last[0] = percent
+
+    return show
+
+
+def window_progress(context: bpy.types.Context) -> tuple[ProgressFn, Callable[[], None]]:
+    """A progress callback driving the window manager's progress cursor, and its end function."""
+    wm = context.window_manager
+    wm.progress_begin(0, 100)
+
+    def show(done: int, total: int) -> None:
+        wm.progress_update(int(100 * done / max(total, 1)))
+
+    return show, wm.progress_end

@@ -1,0 +1,410 @@
+"""Scuttle's headless entry point.
+
+    blender -b [FILE.blend] --factory-startup --python-exit-code 1 -P addon/scuttle/cli.py -- COMMAND [options]
+
+Commands: ``bake``, ``import-skeleton``, ``export-skeleton`` (``--help`` after a command lists its
+options). On success the exit code is 0; on any error one line ``scuttle: error: ...`` naming
+what was wrong goes to stderr, the exit code is 2 and no output file is written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+EXIT_ERROR = 2
+
+
+class CliError(Exception):
+    """An error to print as one line before exiting non-zero."""
+
+
+class _Parser(argparse.ArgumentParser):
+    # argparse prints usage and exits; we want one line and our exit code
+    def error(self, message):
+        raise CliError(f"{self.prog}: {message}")
+
+
+def _script_args(argv: list[str]) -> list[str]:
+    return argv[argv.index("--") + 1:] if "--" in argv else []
+
+
+def _enable_addon():
+    # make this checkout's add-on importable and registered, whatever Blender has installed
+    addon_root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    if sys.path[:1] != [addon_root]:
+        sys.path.insert(0, addon_root)
+    import addon_utils
+    import bpy
+
+    loaded = sys.modules.get("scuttle")
+    if loaded is not None and not os.path.realpath(loaded.__file__).startswith(
+            os.path.realpath(addon_root)):
+        raise CliError(f"another add-on named scuttle is already loaded from {loaded.__file__}")
+    if not hasattr(bpy.types.Object, "scuttle"):
+        addon_utils.enable("scuttle", default_set=False, handle_error=_raise)
+    if not hasattr(bpy.types.Object, "scuttle"):
+        raise CliError(f"could not enable the add-on from {addon_root}")
+
+
+def _raise(exc):
+    raise CliError(f"enabling the add-on failed: {exc}")
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="scuttle", description="Scuttle headless commands")
+    sub = parser.add_subparsers(dest="command", parser_class=_Parser)
+
+    bake = sub.add_parser("bake", help="bake a walk onto a creature and save the .blend")
+    bake.add_argument("--rig", help="PATH.skeleton.xml (or a rig name from rigs/) to import first")
+    bake.add_argument("--armature", help="name of the creature's armature in the .blend")
+    bake.add_argument("--preset", help="attributes preset: NAME (presets/ or your folder) or PATH")
+    bake.add_argument("--scene", help="built-in scene when no .blend is opened: flat, stairs")
+    bake.add_argument("--environment", help="collection whose meshes are walked on")
+    bake.add_argument("--start", help="X,Y,Z near which the creature starts standing")
+    bake.add_argument("--heading", type=float, help="start heading in degrees about the surface "
+                      "normal, counter-clockwise from world +X")
+    bake.add_argument("--goal", help="X,Y,Z point or OBJECT name to walk to")
+    bake.add_argument("--path", help="curve object to follow")
+    bake.add_argument("--speed", type=float, help="speed in m/s (0: the creature's MaxSpeed)")
+    bake.add_argument("--arrive-radius", type=float, help="stop within this distance of the goal")
+    bake.add_argument("--frames", help="frame range A-B (default: the scene's)")
+    bake.add_argument("--fps", type=float, help="frames per second (default: the scene's)")
+    bake.add_argument("--seed", type=int, help="random seed (default: the armature's, 1)")
+    bake.add_argument("--scale", type=float, help="creature scale (the armature's uniform scale)")
+    bake.add_argument("--substeps", type=int, default=4, help="physics substeps per frame")
+    bake.add_argument("--out", help="PATH.blend to save (default: the opened .blend)")
+    bake.add_argument("--report", help="PATH.json: per frame and leg, state, target and contact")
+
+    imp = sub.add_parser("import-skeleton", help="import a .skeleton.xml as armature + skin")
+    imp.add_argument("rig", nargs="?", help="PATH.skeleton.xml")
+    imp.add_argument("--rig", dest="rig_option", help="PATH.skeleton.xml (same as the argument)")
+    imp.add_argument("--scale", type=float, default=1.0, help="creature scale")
+    imp.add_argument("--no-skin", action="store_true", help="do not generate a skin mesh")
+    imp.add_argument("--preset", help="preset to apply (default: the rig's base name, if any)")
+    imp.add_argument("--up", default="+Y", help="the file's up axis (default +Y)")
+    imp.add_argument("--forward", default="-Z", help="the file's forward axis (default -Z)")
+    imp.add_argument("--out", help="PATH.blend to save (default: the opened .blend)")
+
+    exp = sub.add_parser("export-skeleton", help="export an armature as .skeleton.xml")
+    exp.add_argument("--armature", help="armature object (default: the only one)")
+    exp.add_argument("--rig", help="import this rig first (for conversions)")
+    exp.add_argument("--up", default="+Y", help="the file's up axis (default +Y)")
+    exp.add_argument("--forward", default="-Z", help="the file's forward axis (default -Z)")
+    exp.add_argument("--out", required=True, help="PATH.skeleton.xml to write")
+    return parser
+
+
+# helpers ---------------------------------------------------------------------------------------
+
+def _run_operator(op, what: str, **kwargs) -> None:
+    # an operator that reported an error raises RuntimeError("Error: <message>")
+    try:
+        result = op(**kwargs)
+    except RuntimeError as exc:
+        text = str(exc).strip()
+        for prefix in ("Error: ", "error: "):
+            if text.startswith(prefix):
+                text = text[len(prefix):]
+        raise CliError(text.splitlines()[0] if text else f"{what} failed") from None
+    if "FINISHED" not in result:
+        raise CliError(f"{what} was cancelled")
+
+
+def _check_out_blend(path: str | None) -> str | None:
+    import bpy
+
+    from scuttle.blender.bake import BakeError, check_writable_blend
+
+    target = path or bpy.data.filepath or None
+    if target is None:
+        return None
+    try:
+        check_writable_blend(target)
+    except BakeError as exc:
+        raise CliError(str(exc)) from None
+    return os.path.abspath(target)
+
+
+def _check_out_file(path: str, what: str) -> str:
+    directory = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(directory):
+        raise CliError(f"cannot write {what} {path}: directory {directory} does not exist")
+    if os.path.isdir(path):
+        raise CliError(f"cannot write {what} {path}: it is a directory")
+    if os.path.exists(path) and not os.access(path, os.W_OK):
+        raise CliError(f"cannot write {what} {path}: the file is not writable")
+    if not os.path.exists(path) and not os.access(directory, os.W_OK):
+        raise CliError(f"cannot write {what} {path}: directory {directory} is not writable")
+    return os.path.abspath(path)
+
+
+def _save_blend(path: str) -> None:
+    import bpy
+
+    try:
+        bpy.ops.wm.save_as_mainfile(filepath=path, check_existing=False, compress=True)
+    except RuntimeError as exc:
+        raise CliError(f"cannot write {path}: {str(exc).strip().splitlines()[0]}") from None
+
+
+def _clear_startup_scene() -> None:
+    # a fresh (factory) file: drop the default cube, light and camera
+    import bpy
+
+    for obj in list(bpy.data.objects):
+        bpy.data.objects.remove(obj)
+
+
+def _build_scene(name: str):
+    import bpy
+
+    from scuttle.blender.scene import add_mesh_object
+    from scuttle.io import scenes
+
+    try:
+        geometry = scenes.scene(name)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+    collection = bpy.data.collections.new("Scuttle Environment")
+    bpy.context.scene.collection.children.link(collection)
+    for mesh in geometry.meshes:
+        add_mesh_object(bpy.context, mesh, collection)
+    bpy.context.scene["scuttle_scene"] = name
+    return geometry, collection
+
+
+def _import_rig(rig: str, scale: float = 1.0, skin: bool = True, up: str = "+Y",
+                forward: str = "-Z"):
+    import bpy
+
+    from scuttle.io import presets
+
+    try:
+        path = presets.find_rig(rig)
+    except presets.PresetError as exc:
+        raise CliError(str(exc)) from None
+    before = set(bpy.data.objects)
+    _run_operator(bpy.ops.scuttle.import_skeleton, f"importing {path}", filepath=path,
+                  scale=scale, skin=skin, up_axis=up.upper(), forward_axis=forward.upper())
+    new = [o for o in bpy.data.objects if o not in before and o.type == "ARMATURE"]
+    if not new:
+        raise CliError(f"importing {path} made no armature")
+    return new[0]
+
+
+def _find_armature(name: str | None):
+    import bpy
+
+    if name:
+        obj = bpy.data.objects.get(name)
+        if obj is None:
+            raise CliError(f"no object named '{name}' (armatures: "
+                           f"{', '.join(o.name for o in bpy.data.objects if o.type == 'ARMATURE') or 'none'})")
+        if obj.type != "ARMATURE":
+            raise CliError(f"object '{name}' is a {obj.type.lower()}, not an armature")
+        return obj
+    found = [o for o in bpy.data.objects if o.type == "ARMATURE"]
+    if len(found) != 1:
+        raise CliError(f"{'no armature' if not found else 'several armatures'} in the file: "
+                       "give --armature NAME or --rig PATH")
+    return found[0]
+
+
+def _check_axis(text: str, option: str) -> str:
+    value = text.upper()
+    if value in ("X", "Y", "Z"):
+        value = "+" + value
+    if value not in ("+X", "+Y", "+Z", "-X", "-Y", "-Z"):
+        raise CliError(f"{option} '{text}' is not an axis (+X, -Y, ...)")
+    return value
+
+
+# commands --------------------------------------------------------------------------------------
+
+def cmd_bake(args) -> int:
+    import bpy
+
+    from scuttle.blender import bake as bake_mod
+    from scuttle.io import presets, steering
+
+    # validate everything that needs no scene first
+    out = _check_out_blend(args.out)
+    report = _check_out_file(args.report, "report") if args.report else None
+    frames = None
+    if args.frames is not None:
+        try:
+            frames = steering.parse_frames(args.frames)
+        except ValueError as exc:
+            raise CliError(str(exc)) from None
+    if args.fps is not None and not args.fps > 0:
+        raise CliError(f"--fps must be > 0, got {args.fps}")
+    if args.scale is not None and not args.scale > 0:
+        raise CliError(f"--scale must be > 0, got {args.scale}")
+    if args.seed is not None and args.seed < 0:
+        raise CliError(f"--seed must be >= 0, got {args.seed}")
+    if args.speed is not None and not args.speed >= 0:
+        raise CliError(f"--speed must be >= 0, got {args.speed}")
+    start = None
+    if args.start is not None:
+        try:
+            start = steering.parse_vector(args.start, "--start")
+        except ValueError as exc:
+            raise CliError(str(exc)) from None
+    attributes = None
+    if args.preset:
+        from scuttle.blender.operators import user_preset_dir
+        try:
+            attributes = presets.load(presets.find(args.preset, user_preset_dir()))
+        except presets.PresetError as exc:
+            raise CliError(str(exc)) from None
+    if args.rig and args.armature:
+        raise CliError("give either --rig or --armature, not both")
+    if args.goal and args.path:
+        raise CliError("give either --goal or --path, not both")
+    if args.scene and bpy.data.filepath:
+        raise CliError(f"--scene builds a scene in an empty file, but {bpy.data.filepath} is open")
+    if not args.scene and not bpy.data.filepath:
+        raise CliError("nothing to walk on: open a .blend or give --scene flat|stairs")
+
+    # the scene and the creature
+    geometry = None
+    collection = None
+    if args.scene:
+        _clear_startup_scene()
+        geometry, collection = _build_scene(args.scene)
+    if args.environment:
+        collection = bpy.data.collections.get(args.environment)
+        if collection is None:
+            raise CliError(f"no collection named '{args.environment}'")
+    if args.rig:
+        armature = _import_rig(args.rig, scale=args.scale or 1.0)
+    else:
+        armature = _find_armature(args.armature)
+        if args.scale is not None:
+            armature.scale = (args.scale,) * 3
+            bpy.context.view_layer.update()
+    if args.fps is not None:
+        scene = bpy.context.scene
+        if float(args.fps).is_integer():
+            scene.render.fps, scene.render.fps_base = int(args.fps), 1.0
+        else:
+            scene.render.fps, scene.render.fps_base = round(args.fps), round(args.fps) / args.fps
+
+    options = bake_mod.BakeOptions(attributes=attributes,
+                                   attributes_source=f"preset {args.preset}" if args.preset else "",
+                                   environment=collection, start=start, heading=args.heading,
+                                   seed=args.seed, fps=args.fps, speed=args.speed,
+                                   arrive_radius=args.arrive_radius, substeps=args.substeps)
+    if frames is not None:
+        options.frame_start, options.frame_end = frames
+    if args.path:
+        curve = bpy.data.objects.get(args.path)
+        if curve is None or curve.type != "CURVE":
+            raise CliError(f"--path '{args.path}' is not a curve object in the file")
+        options.steering, options.path = "PATH", curve
+    elif args.goal:
+        options.steering = "GOAL"
+        if steering.looks_like_vector(args.goal):
+            try:
+                options.goal_point = steering.parse_vector(args.goal, "--goal")
+            except ValueError as exc:
+                raise CliError(str(exc)) from None
+        else:
+            options.goal_object = bpy.data.objects.get(args.goal)
+            if options.goal_object is None:
+                raise CliError(f"--goal '{args.goal}' is neither an object in the file nor an "
+                               "X,Y,Z point")
+    elif args.speed is not None or args.heading is not None:
+        options.steering = "VELOCITY"
+    elif geometry is not None:
+        options.steering, options.goal_point = "GOAL", geometry.goal
+    if geometry is not None and start is None and not args.rig:
+        options.start = geometry.start
+
+    try:
+        prepared = bake_mod.prepare(bpy.context, armature, options)
+        progress = bake_mod.console_progress(f"scuttle: baking {armature.name}")
+        sim = bake_mod.simulate(prepared, progress)
+        action = bake_mod.write_take(bpy.context, prepared, sim)
+    except bake_mod.BakeError as exc:
+        raise CliError(str(exc)) from None
+    bpy.context.scene.frame_start = prepared.frame_start
+    bpy.context.scene.frame_end = prepared.frame_end
+    bpy.context.scene.frame_set(prepared.frame_start)
+    if out is not None:
+        _save_blend(out)
+    if report is not None:
+        try:
+            bake_mod.write_report_file(report, prepared, sim, action.name)
+        except bake_mod.BakeError as exc:
+            raise CliError(str(exc)) from None
+    per_frame = 1000.0 * sim.seconds / max(prepared.steps, 1)
+    where = f" -> {out}" if out else " (not saved: no --out and no .blend opened)"
+    print(f"scuttle: baked '{action.name}': frames {prepared.frame_start}-{prepared.frame_end}, "
+          f"{per_frame:.3f} ms per frame{where}", flush=True)
+    return 0
+
+
+def cmd_import(args) -> int:
+    import bpy
+
+    rig = args.rig or args.rig_option
+    if not rig:
+        raise CliError("import-skeleton: give the rig file (PATH.skeleton.xml)")
+    out = _check_out_blend(args.out)
+    up = _check_axis(args.up, "--up")
+    forward = _check_axis(args.forward, "--forward")
+    if not args.scale > 0:
+        raise CliError(f"--scale must be > 0, got {args.scale}")
+    if not bpy.data.filepath:
+        _clear_startup_scene()
+    armature = _import_rig(rig, scale=args.scale, skin=not args.no_skin, up=up, forward=forward)
+    if args.preset:
+        _run_operator(bpy.ops.scuttle.apply_preset, f"applying preset {args.preset}",
+                      preset=args.preset, armature=armature.name)
+    if out is not None:
+        _save_blend(out)
+    print(f"scuttle: imported {armature.name} ({len(armature.data.bones)} bones)"
+          + (f" -> {out}" if out else ""), flush=True)
+    return 0
+
+
+def cmd_export(args) -> int:
+    import bpy
+
+    out = _check_out_file(args.out, "skeleton")
+    up = _check_axis(args.up, "--up")
+    forward = _check_axis(args.forward, "--forward")
+    if args.rig:
+        if not bpy.data.filepath:
+            _clear_startup_scene()
+        armature = _import_rig(args.rig, skin=False, up=up, forward=forward)
+    else:
+        armature = _find_armature(args.armature)
+    _run_operator(bpy.ops.scuttle.export_skeleton, f"exporting {armature.name}", filepath=out,
+                  armature=armature.name, up_axis=up, forward_axis=forward)
+    print(f"scuttle: exported {armature.name} -> {out}", flush=True)
+    return 0
+
+
+def main(argv: list[str]) -> int:
+    """Runs one command; returns the process exit code."""
+    parser = _parser()
+    try:
+        args = parser.parse_args(_script_args(argv))
+        if args.command is None:
+            raise CliError("give a command: bake, import-skeleton or export-skeleton")
+        _enable_addon()
+        return {"bake": cmd_bake, "import-skeleton": cmd_import,
+                "export-skeleton": cmd_export}[args.command](args)
+    except CliError as exc:
+        print(f"scuttle: error: {exc}", file=sys.stderr, flush=True)
+        return EXIT_ERROR
+
+
+if __name__ == "__main__":
+    code = main(sys.argv)
+    if code:
+        sys.exit(code)

@@ -1,0 +1,153 @@
+"""Built-in demo scenes as plain numpy geometry: world-space triangles, Z up, metres."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+# stairs of the core's scenario test (issue 2): riser 5 cm, tread 12 cm
+STAIR_RISER = 0.05
+STAIR_TREAD = 0.12
+STAIR_COUNT = 10
+STAIR_WIDTH = 1.2
+STAIR_TOP_LANDING = 0.8
+
+
+@dataclass
+class MeshData:
+    """One static triangle mesh: positions (V, 3) float64 and triangles (T, 3) int32."""
+
+    name: str
+    positions: np.ndarray
+    triangles: np.ndarray
+
+
+@dataclass
+class SceneGeometry:
+    """A built-in scene: its meshes and a suggested start, heading (degrees) and goal."""
+
+    name: str
+    meshes: list[MeshData] = field(default_factory=list)
+    start: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    heading: float = 0.0
+    goal: tuple[float, float, float] = (1.5, 0.0, 0.0)
+    description: str = ""
+
+
+def grid(name: str, size_x: float, size_y: float, cells_x: int, cells_y: int,
+         center: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> MeshData:
+    """A flat rectangle at height center.z made of cells_x * cells_y quads (two triangles each)."""
+    xs = np.linspace(-size_x / 2, size_x / 2, cells_x + 1) + center[0]
+    ys = np.linspace(-size_y / 2, size_y / 2, cells_y + 1) + center[1]
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    positions = np.stack([gx.ravel(), gy.ravel(), np.full(gx.size, center[2])], axis=1)
+    i, j = np.meshgrid(np.arange(cells_x), np.arange(cells_y), indexing="ij")
+    a = (i * (cells_y + 1) + j).ravel()
+    b = a + (cells_y + 1)
+    c = b + 1
+    d = a + 1
+    triangles = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)]).astype(np.int32)
+    return MeshData(name, positions.astype(np.float64), triangles)
+
+
+def weld(mesh: MeshData, tolerance: float = 1e-9) -> MeshData:
+    """Merges coincident vertices so that neighbouring triangles share their edges."""
+    keys = np.round(mesh.positions / tolerance).astype(np.int64)
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    order = np.argsort(first)
+    remap = np.empty_like(order)
+    remap[order] = np.arange(order.size)
+    positions = mesh.positions[first[order]]
+    triangles = remap[inverse.reshape(-1)][mesh.triangles].astype(np.int32)
+    return MeshData(mesh.name, positions, triangles)
+
+
+def _quad(tris: list, a: int, b: int, c: int, d: int) -> None:
+    tris.append((a, b, c))
+    tris.append((a, c, d))
+
+
+def stairs(name: str = "Stairs", steps: int = STAIR_COUNT, riser: float = STAIR_RISER,
+           tread: float = STAIR_TREAD, width: float = STAIR_WIDTH,
+           top_landing: float = STAIR_TOP_LANDING, x0: float = 0.0) -> MeshData:
+    """A staircase going up along +X from x0 on ground level z = 0, open at the bottom.
+
+    Step k (0-based) has its riser at x0 + k*tread and its tread at height (k+1)*riser up to
+    x0 + (k+1)*tread (the last tread continues as the top landing); the side walls and the back
+    wall reach down to z = 0. Faces point out of the solid; there are no internal faces.
+    """
+    half = width / 2
+    xs = [x0 + k * tread for k in range(steps)] + [x0 + steps * tread + top_landing]
+    heights = [(k + 1) * riser for k in range(steps)]
+    positions: list[tuple[float, float, float]] = []
+    tris: list[tuple[int, int, int]] = []
+
+    def vertex(x: float, y: float, z: float) -> int:
+        positions.append((x, y, z))
+        return len(positions) - 1
+
+    for k in range(steps):
+        lo_z = heights[k - 1] if k else 0.0
+        hi_z = heights[k]
+        xa, xb = xs[k], xs[k + 1]
+        # riser facing -X
+        _quad(tris, vertex(xa, -half, lo_z), vertex(xa, -half, hi_z), vertex(xa, half, hi_z),
+              vertex(xa, half, lo_z))
+        # tread facing +Z
+        _quad(tris, vertex(xa, -half, hi_z), vertex(xb, -half, hi_z), vertex(xb, half, hi_z),
+              vertex(xa, half, hi_z))
+        # side walls of this column, facing -Y and +Y
+        _quad(tris, vertex(xa, -half, 0.0), vertex(xb, -half, 0.0), vertex(xb, -half, hi_z),
+              vertex(xa, -half, hi_z))
+        _quad(tris, vertex(xa, half, 0.0), vertex(xa, half, hi_z), vertex(xb, half, hi_z),
+              vertex(xb, half, 0.0))
+    # back wall facing +X
+    xe, top = xs[-1], heights[-1]
+    _quad(tris, vertex(xe, -half, 0.0), vertex(xe, half, 0.0), vertex(xe, half, top),
+          vertex(xe, -half, top))
+    return weld(MeshData(name, np.array(positions, dtype=np.float64),
+                         np.array(tris, dtype=np.int32)))
+
+
+def stairs_height(x: np.ndarray, y: np.ndarray, steps: int = STAIR_COUNT,
+                  riser: float = STAIR_RISER, tread: float = STAIR_TREAD,
+                  width: float = STAIR_WIDTH, x0: float = 0.0) -> np.ndarray:
+    """Height of the stairs scene's walking surface (ground 0 outside the staircase)."""
+    x = np.asarray(x, dtype=np.float64)
+    y = np.asarray(y, dtype=np.float64)
+    k = np.floor((x - x0) / tread)
+    h = np.clip(k + 1, 0, steps) * riser
+    on = (x >= x0) & (np.abs(y) <= width / 2)
+    return np.where(on, h, 0.0)
+
+
+def flat_scene() -> SceneGeometry:
+    """A 6 m x 6 m ground plane at z = 0; the creature walks 1.5 m along +X."""
+    ground = grid("Ground", 6.0, 6.0, 12, 12)
+    return SceneGeometry("flat", [ground], start=(0.0, 0.0, 0.0), heading=0.0,
+                         goal=(1.5, 0.0, 0.0), description="flat ground, 6 m square")
+
+
+def stairs_scene() -> SceneGeometry:
+    """Ground plus a 10-step staircase (riser 5 cm, tread 12 cm) starting 0.25 m ahead along +X."""
+    x0 = 0.25
+    ground = grid("Ground", 6.0, 6.0, 12, 12, center=(0.5, 0.0, 0.0))
+    steps = stairs("Stairs", x0=x0)
+    top = STAIR_COUNT * STAIR_RISER
+    goal_x = x0 + STAIR_COUNT * STAIR_TREAD + STAIR_TOP_LANDING * 0.4
+    return SceneGeometry("stairs", [ground, steps], start=(0.0, 0.0, 0.0), heading=0.0,
+                         goal=(goal_x, 0.0, top),
+                         description=f"{STAIR_COUNT} steps, riser {STAIR_RISER * 100:.0f} cm, "
+                                     f"tread {STAIR_TREAD * 100:.0f} cm")
+
+
+SCENES = {"flat": flat_scene, "stairs": stairs_scene}
+
+
+def scene(name: str) -> SceneGeometry:
+    """Returns the built-in scene ``name``; ValueError listing the known names otherwise."""
+    try:
+        return SCENES[name]()
+    except KeyError:
+        raise ValueError(f"unknown scene '{name}' (known: {', '.join(sorted(SCENES))})") from None
