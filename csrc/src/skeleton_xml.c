@@ -1,5 +1,4 @@
-/* OGRE XML skeletons (ogreskeletonxml.dtd): reading and writing with libxml2, axes converted to Z
- * up. */
+/* OGRE XML skeletons (ogreskeletonxml.dtd) read and written with libxml2, converted to Z up. */
 #include <errno.h>
 #include <limits.h>
 #include <locale.h>
