@@ -11,6 +11,10 @@
 /* elevation regulator: natural frequency (Hz at scale 1) and damping ratio */
 #define ELEVATION_HZ 4.0
 #define ELEVATION_ZETA 0.9
+/* anchored legs tether the body at this frequency (Hz at scale 1) where IK falls short */
+#define TETHER_HZ 6.0
+/* ... and resist extension past this share of their reach */
+#define RESIST_SHARE 0.85
 /* push regulator: time constant (s at scale 1) of the velocity tracking */
 #define PUSH_TAU 0.12
 /* a leg is stretched past this share of its reach (limb integrity) */
@@ -169,6 +173,122 @@ static int neighbour_swinging(const sc_creature *c, int leg)
     return c->legs[(1 - side) * per_side + rank].state != SC_LEG_STANCE;
 }
 
+/* a foothold near landing: the first surface along the leg's reach toward it, below it, or
+   around an edge beyond it; 1 when one is found within reach of the coxa */
+static int find_foothold(const sc_creature_env *env, sc_vec3 coxa, sc_vec3 landing, sc_vec3 up,
+                         sc_vec3 forward, double reach, sc_vec3 *point, sc_vec3 *normal)
+{
+    sc_vec3 from[6], dir[6];
+    double length[6];
+    int count = 0;
+    sc_vec3 toward = v3_sub(landing, coxa);
+    double distance = v3_len(toward);
+    /* prefer ground below the landing point, looked for from higher and higher */
+    for (int k = 1; k <= 2; k++) {
+        from[count] = v3_madd(landing, up, 0.6 * k * reach);
+        dir[count] = v3_scale(up, -1);
+        length[count++] = (0.6 * k + 0.5) * reach;
+    }
+    /* then whatever the leg meets reaching toward it (a riser, a wall) */
+    if (distance > 1e-9) {
+        from[count] = coxa;
+        dir[count] = v3_scale(toward, 1.0 / distance);
+        length[count++] = 1.25 * distance;
+    }
+    /* reaching around a convex edge: turn from below toward behind */
+    for (int k = 1; k <= 3; k++) {
+        double angle = k * SC_PI / 4;
+        from[count] = v3_madd(landing, up, 0.25 * reach);
+        dir[count] = v3_add(v3_scale(up, -cos(angle)), v3_scale(forward, -sin(angle)));
+        length[count++] = reach;
+    }
+    for (int k = 0; k < count; k++) {
+        double t;
+        sc_vec3 n;
+        if (!sc_query_raycast(env->query, from[k], dir[k], length[k], &t, &n))
+            continue;
+        sc_vec3 hit = v3_madd(from[k], dir[k], t);
+        if (v3_dist(hit, coxa) <= 0.95 * reach) {
+            *point = hit;
+            *normal = n;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* the target node's place on its path at phase: x along the step, y along the lift (vUnitY) */
+static sc_vec3 path_point(const sc_leg_sim *sim, double phase, sc_vec3 up)
+{
+    double x, y;
+    sc_stride_eval(&sim->path, phase, &x, &y);
+    sc_vec3 lift = v3_len(sim->lift) > 0 ? sim->lift : up;
+    return v3_add(sim->origin, v3_add(v3_scale(sim->direction, x * sim->length),
+                                      v3_scale(lift, y * sim->height)));
+}
+
+/* whether the swept path of the target node meets geometry before its last stretch */
+static int path_blocked(const sc_creature *c, const sc_creature_env *env, const sc_leg_sim *sim,
+                        sc_vec3 up, double until)
+{
+    const int samples = 10;
+    sc_vec3 a = path_point(sim, 0.0, up);
+    for (int k = 1; k <= samples; k++) {
+        sc_vec3 b = path_point(sim, until * k / samples, up);
+        sc_vec3 d = v3_sub(b, a);
+        double l = v3_len(d);
+        double t;
+        if (l > 1e-12 && sc_query_raycast(env->query, a, v3_scale(d, 1.0 / l), l + c->foot_radius,
+                                          &t, NULL))
+            return 1;
+        a = b;
+    }
+    return 0;
+}
+
+/* a cubic Bezier stride from the target's origin onto the foothold: lifting off along the
+   origin's normal, arriving along the foothold's, and ending just inside it so that it strikes */
+static void plan_bezier(sc_creature *c, const sc_creature_env *env, sc_leg_sim *sim, sc_vec3 up,
+                        sc_vec3 hold, sc_vec3 hold_normal, double height)
+{
+    sc_vec3 goal = v3_madd(hold, hold_normal, c->foot_radius);
+    sc_vec3 span = v3_sub(goal, sim->origin);
+    double length = v3_len(span);
+    sc_vec3 d = v3_norm_or(span, quat_rotate(sc_physics_rotation(env->physics, c->body), v3(1, 0, 0)));
+    sc_vec3 lift = v3_norm_or(v3_reject(v3_add(v3_add(sim->normal, hold_normal), up), d), up);
+    if (length < 1e-9)
+        length = 1e-9;
+    sim->direction = d;
+    sim->lift = lift;
+    sim->length = length;
+    sim->path.shape = SC_STRIDE_BEZIER;
+    sim->path.segment_count = 1;
+    for (int attempt = 0; attempt < 4; attempt++) {
+        sim->height = height;
+        sc_vec3 p1 = v3_scale(sim->normal, 1.3 * height);
+        sc_vec3 p2 = v3_madd(span, hold_normal, 1.3 * height);
+        sc_vec3 p3 = v3_madd(span, hold_normal, -1.5 * c->foot_radius);
+        double(*cp)[2] = sim->path.control[0];
+        cp[0][0] = 0, cp[0][1] = 0;
+        cp[1][0] = v3_dot(p1, d) / length, cp[1][1] = v3_dot(p1, lift) / height;
+        cp[2][0] = v3_dot(p2, d) / length, cp[2][1] = v3_dot(p2, lift) / height;
+        cp[3][0] = v3_dot(p3, d) / length, cp[3][1] = v3_dot(p3, lift) / height;
+        if (!path_blocked(c, env, sim, up, 0.8))
+            return;
+        height *= 1.8;
+    }
+}
+
+/* whether an anchored foot lags its rest place by more than its stride (limb integrity) */
+static int trailing(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation)
+{
+    const sc_model_leg *ml = &c->model->legs[leg];
+    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    sc_vec3 rest = v3_add(position, quat_rotate(rotation, v3_scale(ml->rest_foot_body, c->scale)));
+    sc_vec3 lag = v3_reject(v3_sub(c->legs[leg].contact, rest), up);
+    return v3_len(lag) > 0.8 * c->model->attributes.legs[leg].max_stride * c->scale;
+}
+
 /* starts a stride of leg toward where its foot should land (paper §5.2-5.3) */
 static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 position,
                          sc_quat rotation, double duration)
@@ -177,6 +297,7 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     const sc_leg_attr *la = &c->model->attributes.legs[leg];
     sc_leg_sim *sim = &c->legs[leg];
     sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    sc_vec3 forward = quat_rotate(rotation, v3(1, 0, 0));
     double swing = 0.5 * duration;
     double cycle = swing / (1.0 - c->gait.duty_factor);
     double stance = cycle - swing;
@@ -186,30 +307,42 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     sc_vec3 rest = v3_add(body_then, quat_rotate(rotation, v3_scale(ml->rest_foot_body, c->scale)));
     sc_vec3 landing = v3_madd(rest, v, 0.5 * stance);
     sc_vec3 origin = sc_physics_position(env->physics, sim->body);
-    sc_vec3 step = v3_reject(v3_sub(v3_madd(landing, up, c->foot_radius), origin), up);
-    double length = v3_len(step);
     double jitter = 0.92 + 0.16 * sc_creature_random(c);
     double longest = la->max_stride * c->scale * jitter;
-    sim->direction = v3_norm_or(step, quat_rotate(rotation, v3(1, 0, 0)));
-    sim->length = length < longest ? length : longest;
-    sim->height = la->max_height * c->scale * (0.85 + 0.3 * sc_creature_random(c));
+    double height = la->max_height * c->scale * (0.85 + 0.3 * sc_creature_random(c));
     sim->origin = origin;
-    sim->duration = duration * (0.95 + 0.1 * sc_creature_random(c));
-    sim->elapsed = 0;
+    sim->lift = v3(0, 0, 0);
     sim->path = sc_stride_ellipse();
+    sim->duration = duration * (0.95 + 0.1 * sc_creature_random(c));
+
+    /* the stride module picks the path: the ellipse on even ground, a Bezier onto a foothold
+       that is higher, lower, tilted or behind an obstacle */
+    sc_vec3 coxa = v3_add(body_then, quat_rotate(rotation, v3_scale(ml->coxa_body, c->scale)));
+    double reach = ml->reach * c->scale;
+    sc_vec3 hold, hold_normal;
+    int found = find_foothold(env, coxa, landing, up, forward, reach, &hold, &hold_normal);
+    sc_vec3 step = v3_reject(v3_sub(v3_madd(found ? hold : landing, up, c->foot_radius), origin), up);
+    double rise = found ? v3_dot(v3_sub(v3_madd(hold, hold_normal, c->foot_radius), origin), up) : 0;
+    int even = !found || (v3_dot(hold_normal, up) > 0.94 && fabs(rise) < 0.5 * height);
+    double length = v3_len(step);
+    sim->direction = v3_norm_or(step, forward);
+    sim->length = length < longest ? length : longest;
+    sim->height = height;
+    if (even) {
+        /* the ellipse strikes even ground at half its path; check it is free */
+        if (found && path_blocked(c, env, sim, up, 0.45))
+            even = 0;
+    }
+    if (!even) {
+        plan_bezier(c, env, sim, up, hold, hold_normal, fmax(height, 0.25 * v3_dist(origin, hold)));
+        /* a Bezier strikes at its end: the same swing time as the ellipse's half path */
+        sim->duration *= 0.5;
+    }
+    sim->elapsed = 0;
     sim->state = SC_LEG_SWING;
     sim->pending = 0;
     sim->search_probe = 0;
     sc_physics_set_kinematic(env->physics, sim->body, 0);
-}
-
-/* the target node's place on its path at phase, with the body's current up (vUnitY) */
-static sc_vec3 path_point(const sc_leg_sim *sim, double phase, sc_vec3 up)
-{
-    double x, y;
-    sc_stride_eval(&sim->path, phase, &x, &y);
-    return v3_add(sim->origin, v3_add(v3_scale(sim->direction, x * sim->length),
-                                      v3_scale(up, y * sim->height)));
 }
 
 void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
@@ -255,6 +388,10 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         if (sim->state == SC_LEG_STANCE &&
             ((sim->flags & SC_FLAG_STRETCHED) || (!walking && sc_reflex_stance(c, i, position, rotation))))
             sim->pending = 1;
+        /* limb integrity: a foot trailing far behind its rest place counts as stretched */
+        if (sim->state == SC_LEG_STANCE && walking && sc_reflex_stance(c, i, position, rotation) &&
+            trailing(c, i, position, rotation))
+            sim->flags |= SC_FLAG_STRETCHED;
         /* a leg lifts only if at least half stay anchored and, unless it is stretched, no
            neighbour is in the air */
         if (sim->pending && sim->state == SC_LEG_STANCE && (anchored_count(c) - 1) * 2 >= n &&
@@ -296,7 +433,30 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
 
     /* push: each stride pushes toward the requested velocity; with no stride the feet brake */
     sc_vec3 along = v3_reject(velocity, up);
-    sc_vec3 wanted = swinging ? c->desired_velocity : v3(0, 0, 0);
+    /* anchored legs hold the body within their reach: what IK could not close pulls it back */
+    double omega_t = 2 * SC_PI * TETHER_HZ / c->time_scale;
+    for (int i = 0; i < n; i++) {
+        if (c->legs[i].state != SC_LEG_STANCE)
+            continue;
+        /* bounded, so that a leg left far behind cannot fling the body */
+        sc_vec3 shortfall = c->legs[i].shortfall;
+        double limit = 0.1 * m->legs[i].info.length * c->scale;
+        if (v3_len(shortfall) > limit)
+            shortfall = v3_scale(v3_norm(shortfall), limit);
+        force = v3_madd(force, shortfall, c->mass * omega_t * omega_t);
+        /* and resist being stretched toward the end of their reach */
+        sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
+        sc_vec3 span = v3_sub(c->legs[i].contact, coxa);
+        double over = v3_len(span) - RESIST_SHARE * m->legs[i].reach * c->scale;
+        if (over > 0)
+            force = v3_madd(force, v3_norm(span),
+                            c->mass * omega_t * omega_t * fmin(over, 0.1 * m->legs[i].reach * c->scale));
+    }
+    /* a stretched anchored leg holds the body back until it has stepped */
+    int held = 0;
+    for (int i = 0; i < n; i++)
+        held |= c->legs[i].state == SC_LEG_STANCE && (c->legs[i].flags & SC_FLAG_STRETCHED);
+    sc_vec3 wanted = swinging && !held ? c->desired_velocity : v3(0, 0, 0);
     force = v3_madd(force, v3_sub(wanted, along), c->mass / (PUSH_TAU * c->time_scale));
     sc_physics_add_force(env->physics, c->body, force);
 
@@ -344,7 +504,8 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             /* anchoring: the stride ends where the target node strikes a surface (§5.4) */
             sim->elapsed += dt;
             sim->phase = sim->elapsed / sim->duration;
-            if (sweep(c, env, sim->previous, now, &point, &normal)) {
+            if (sweep(c, env, sim->previous, now, &point, &normal) &&
+                !(sim->phase < 0.2 && v3_dist(point, sim->origin) < 3 * c->foot_radius)) {
                 anchor(c, env, i, point, normal);
                 orient = 1;
             } else if (sim->elapsed >= sim->duration) {
@@ -399,6 +560,8 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
         sc_ik_solve_leg(m, i, &parent_pos, &parent_rot, c->scale, &target, &def, c->legs[i].angles,
                         &result);
         c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
+        c->legs[i].shortfall = v3_sub(target, sc_ik_leg_end(m, i, &parent_pos, &parent_rot, c->scale,
+                                                            c->legs[i].angles));
         for (int j = 0; j < leg->info.joint_count; j++) {
             sc_quat q = quat_axis_angle(leg->joints[j].axis_bone, c->legs[i].angles[j]);
             double *out = c->bone_rotations + 4 * leg->joints[j].bone;

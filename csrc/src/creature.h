@@ -16,6 +16,7 @@ typedef struct sc_leg_sim {
     int body;               /* physics handle of the target-node sphere */
     int pending;            /* the gait or a reflex asked this leg to step */
     int unreachable;        /* the last IK solve could not put the foot on its target */
+    sc_vec3 shortfall;      /* target minus the foot the last IK solve reached, world */
     sc_vec3 contact;        /* last contact point (foot on the surface) */
     sc_vec3 normal;         /* surface normal there */
     sc_vec3 previous;       /* target centre before the current substep */
@@ -23,6 +24,7 @@ typedef struct sc_leg_sim {
     sc_stride_path path;
     sc_vec3 origin;         /* target centre at lift-off */
     sc_vec3 direction;      /* unit step direction on the surface (vDirection) */
+    sc_vec3 lift;           /* fixed lift direction of a Bezier stride; zero: the body's up */
     double length, height;  /* scale of the path's x and y, metres */
     double duration, elapsed;
     double phase;           /* elapsed / duration now, or at the strike that anchored the leg */

@@ -9,7 +9,7 @@
 sc_ik_def sc_default_ik_def(void)
 {
     sc_ik_def def;
-    def.max_iterations = 24;
+    def.max_iterations = 64;
     def.tolerance = 0.001;
     def.damping = 0.02;
     def.rest_pull = 0.02;
@@ -81,9 +81,18 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
     const sc_model_leg *leg = &model->legs[leg_index];
     int n = leg->info.joint_count;
     sc_ik_result result = solve_from(leg, *parent_position, *parent_rotation, scale, *target, def, angles);
-    /* a warm start can sit in a corner of the limits: try once more from the rest pose */
-    if (result.error > def->tolerance * leg->info.length * scale) {
-        double fresh[SC_MAX_LEG_JOINTS] = {0};
+    /* a warm start can sit in a corner of the limits: try the rest pose, then poses bent
+       halfway to the limits, and keep the best */
+    for (int start = 0; start < 5 && result.error > def->tolerance * leg->info.length * scale;
+         start++) {
+        double fresh[SC_MAX_LEG_JOINTS];
+        for (int j = 0; j < n; j++) {
+            const sc_model_joint *joint = &leg->joints[j];
+            double toward = (start == 1 || (start == 3 && j % 2 == 0) || (start == 4 && j % 2))
+                                ? joint->upper
+                                : joint->lower;
+            fresh[j] = start == 0 ? 0.0 : 0.5 * toward;
+        }
         sc_ik_result retry = solve_from(leg, *parent_position, *parent_rotation, scale, *target, def, fresh);
         if (retry.error < result.error) {
             result = retry;

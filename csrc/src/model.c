@@ -287,10 +287,10 @@ static int detect_forward(const sc_model *m, const leg_candidate *legs, int leg_
     int abdomen = find_bone(s, "abdomen");
     sc_vec3 dir = v3(0, 0, 0);
     if (head >= 0)
-        dir = bone_direction(m, head);
-    else if (abdomen >= 0)
-        dir = v3_scale(bone_direction(m, abdomen), -1);
-    else {
+        dir = v3_reject(bone_direction(m, head), up);
+    if (v3_len(dir) < 1e-6 && abdomen >= 0)
+        dir = v3_reject(v3_scale(bone_direction(m, abdomen), -1), up);
+    if (v3_len(dir) < 1e-6) {
         /* geometry: the longest body chain that is not a leg is the abdomen, behind */
         double best = 0;
         for (int i = 0; i < s->bone_count; i++) {

@@ -11,7 +11,7 @@ extern "C" {
 
 /** Solver settings; defaults from sc_default_ik_def(). */
 typedef struct sc_ik_def {
-    int max_iterations; /* per solve, default 24 */
+    int max_iterations; /* per solve, default 64 */
     double tolerance;   /* stop when the foot is this close to the target, as a fraction of leg length */
     double damping;     /* lambda of damped least squares, as a fraction of leg length */
     double rest_pull;   /* null-space pull toward the rest pose per iteration, 0..1 */
