@@ -19,6 +19,8 @@
 #define PUSH_TAU 0.12
 /* a leg is stretched past this share of its reach (limb integrity) */
 #define STRETCH_LIMIT 0.92
+/* ... or folded under the body closer than this share */
+#define CRAMP_LIMIT 0.4
 /* ... or when IK leaves its foot this share of the leg's length off the target */
 #define UNREACHABLE_SHARE 0.002
 
@@ -527,8 +529,9 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
         /* limb integrity: flag a leg whose foot is nearly out of reach of its coxa */
         sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
         double reach = m->legs[i].reach * c->scale;
+        double span = v3_dist(coxa, sim->contact);
         if (sim->state == SC_LEG_STANCE &&
-            (sim->unreachable || v3_dist(coxa, sim->contact) > STRETCH_LIMIT * reach))
+            (sim->unreachable || span > STRETCH_LIMIT * reach || span < CRAMP_LIMIT * reach))
             sim->flags |= SC_FLAG_STRETCHED;
         else
             sim->flags &= ~SC_FLAG_STRETCHED;
@@ -556,6 +559,10 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
         sc_vec3 parent_pos = v3_add(position, quat_rotate(root_rotation, v3_scale(rel, c->scale)));
         sc_quat parent_rot = quat_mul(root_rotation, rel_rot);
         sc_vec3 target = foot_of(c, env, i, up);
+        /* the knees stay above the surface the foot stands on (or last stood on) */
+        def.use_floor = 1;
+        def.floor_point = c->legs[i].contact;
+        def.floor_normal = c->legs[i].normal;
         sc_ik_result result;
         sc_ik_solve_leg(m, i, &parent_pos, &parent_rot, c->scale, &target, &def, c->legs[i].angles,
                         &result);

@@ -13,6 +13,9 @@ sc_ik_def sc_default_ik_def(void)
     def.tolerance = 0.001;
     def.damping = 0.02;
     def.rest_pull = 0.02;
+    def.use_floor = 0;
+    def.floor_point = v3(0, 0, 0);
+    def.floor_normal = v3(0, 0, 1);
     return def;
 }
 
@@ -66,6 +69,18 @@ static int solve3(const double a[3][3], const double b[3], double x[3])
 
 static double clamp(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
+/* deepest joint (past the coxa) below the floor plane of def, or 0 */
+static double floor_depth(const sc_ik_def *def, const sc_vec3 *joint_pos, int n)
+{
+    double deepest = 0;
+    for (int i = 1; def->use_floor && i < n; i++) {
+        double depth = -v3_dot(v3_sub(joint_pos[i], def->floor_point), def->floor_normal);
+        if (depth > deepest)
+            deepest = depth;
+    }
+    return deepest;
+}
+
 static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_quat parent_rot,
                                double scale, sc_vec3 target, const sc_ik_def *def, double *angles);
 
@@ -81,23 +96,31 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
     const sc_model_leg *leg = &model->legs[leg_index];
     int n = leg->info.joint_count;
     sc_ik_result result = solve_from(leg, *parent_position, *parent_rotation, scale, *target, def, angles);
-    /* a warm start can sit in a corner of the limits: try the rest pose, then poses bent
-       halfway to the limits, and keep the best */
-    for (int start = 0; start < 5 && result.error > def->tolerance * leg->info.length * scale;
-         start++) {
-        double fresh[SC_MAX_LEG_JOINTS];
-        for (int j = 0; j < n; j++) {
-            const sc_model_joint *joint = &leg->joints[j];
-            double toward = (start == 1 || (start == 3 && j % 2 == 0) || (start == 4 && j % 2))
-                                ? joint->upper
-                                : joint->lower;
-            fresh[j] = start == 0 ? 0.0 : 0.5 * toward;
-        }
-        sc_ik_result retry = solve_from(leg, *parent_position, *parent_rotation, scale, *target, def, fresh);
-        if (retry.error < result.error) {
-            result = retry;
+    /* a warm start can sit in a corner of the limits: try the rest pose and poses bent halfway
+       to the limits; of the starts that reach the target keep the one nearest the rest pose,
+       which keeps the knees up as the rig has them */
+    double tolerance = def->tolerance * leg->info.length * scale;
+    if (result.error > tolerance) {
+        double best_bend = 1e300;
+        for (int start = 0; start < 5; start++) {
+            double fresh[SC_MAX_LEG_JOINTS], bend = 0;
+            for (int j = 0; j < n; j++) {
+                const sc_model_joint *joint = &leg->joints[j];
+                int up = start == 1 || (start == 3 && j % 2 == 0) || (start == 4 && j % 2);
+                fresh[j] = start == 0 ? 0.0 : 0.5 * (up ? joint->upper : joint->lower);
+            }
+            sc_ik_result retry = solve_from(leg, *parent_position, *parent_rotation, scale, *target,
+                                            def, fresh);
             for (int j = 0; j < n; j++)
-                angles[j] = fresh[j];
+                bend += fresh[j] * fresh[j];
+            int reached = retry.error <= tolerance, had = result.error <= tolerance;
+            if ((reached && (!had || bend < best_bend)) || (!reached && !had && retry.error < result.error)) {
+                result = retry;
+                if (reached)
+                    best_bend = bend;
+                for (int j = 0; j < n; j++)
+                    angles[j] = fresh[j];
+            }
         }
     }
     if (out)
@@ -122,7 +145,9 @@ static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_q
     sc_vec3 end = chain_pose(leg, parent_pos, parent_rot, scale, angles, joint_pos, joint_axis);
     sc_vec3 error = v3_sub(target, end);
     int iteration = 0;
-    for (; iteration < def->max_iterations && v3_len(error) > tolerance; iteration++) {
+    for (; iteration < def->max_iterations &&
+           (v3_len(error) > tolerance || floor_depth(def, joint_pos, n) > tolerance);
+         iteration++) {
         /* jacobian columns; a joint held at a limit and pushed further drops out */
         sc_vec3 column[SC_MAX_LEG_JOINTS];
         double inv_weight[SC_MAX_LEG_JOINTS];
@@ -147,8 +172,25 @@ static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_q
             break;
         /* pull toward rest projected on the null space: z - W^-1 J^T A^-1 J z */
         double z[SC_MAX_LEG_JOINTS], jz[3] = {0, 0, 0}, y2[3] = {0, 0, 0};
-        for (int j = 0; j < n; j++) {
+        for (int j = 0; j < n; j++)
             z[j] = -def->rest_pull * angles[j] * inv_weight[j];
+        /* joints below the floor plane rise, also through the null space */
+        if (def->use_floor) {
+            for (int i = 1; i < n; i++) {
+                double depth = -v3_dot(v3_sub(joint_pos[i], def->floor_point), def->floor_normal);
+                if (depth <= 0)
+                    continue;
+                double g[SC_MAX_LEG_JOINTS], norm = 0;
+                for (int k = 0; k < i; k++) {
+                    g[k] = v3_dot(def->floor_normal,
+                                  v3_cross(joint_axis[k], v3_sub(joint_pos[i], joint_pos[k])));
+                    norm += g[k] * g[k];
+                }
+                for (int k = 0; k < i && norm > 1e-18; k++)
+                    z[k] += 0.5 * depth * g[k] / norm;
+            }
+        }
+        for (int j = 0; j < n; j++) {
             jz[0] += column[j].x * z[j];
             jz[1] += column[j].y * z[j];
             jz[2] += column[j].z * z[j];

@@ -15,6 +15,9 @@ typedef struct sc_ik_def {
     double tolerance;   /* stop when the foot is this close to the target, as a fraction of leg length */
     double damping;     /* lambda of damped least squares, as a fraction of leg length */
     double rest_pull;   /* null-space pull toward the rest pose per iteration, 0..1 */
+    int use_floor;       /* keep the joints above the plane through floor_point */
+    sc_vec3 floor_point;  /* a point of the surface under the leg, world */
+    sc_vec3 floor_normal; /* its unit normal, pointing away from the surface */
 } sc_ik_def;
 
 /** Returns the default IK settings. */
