@@ -13,6 +13,10 @@
 #define ELEVATION_ZETA 0.9
 /* anchored legs tether the body at this frequency (Hz at scale 1) where IK falls short */
 #define TETHER_HZ 6.0
+/* a swing lasts at least this share of its path before it may anchor */
+#define MIN_SWING_PHASE 0.3
+/* the body origin keeps this share of initElev from any surface */
+#define CLEARANCE_SHARE 0.7
 /* ... and resist extension past this share of their reach */
 #define RESIST_SHARE 0.85
 /* push regulator: time constant (s at scale 1) of the velocity tracking */
@@ -210,6 +214,9 @@ static int find_foothold(const sc_creature_env *env, sc_vec3 coxa, sc_vec3 landi
         if (!sc_query_raycast(env->query, from[k], dir[k], length[k], &t, &n))
             continue;
         sc_vec3 hit = v3_madd(from[k], dir[k], t);
+        /* only surfaces that face the leg: never the far side of a thin wall */
+        if (v3_dot(n, v3_sub(coxa, hit)) <= 0)
+            continue;
         if (v3_dist(hit, coxa) <= 0.95 * reach) {
             *point = hit;
             *normal = n;
@@ -341,6 +348,7 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
         sim->duration *= 0.5;
     }
     sim->elapsed = 0;
+    sim->touched = 0;
     sim->state = SC_LEG_SWING;
     sim->pending = 0;
     sim->search_probe = 0;
@@ -411,6 +419,10 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
             continue;
         sim->unreachable = 0;
         swinging++;
+        if (sim->touched) {
+            sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
+            continue;
+        }
         double next = (sim->elapsed + dt) / sim->duration;
         sc_vec3 goal = path_point(sim, next, up);
         sc_physics_set_velocity(env->physics, sim->body, v3_scale(v3_sub(goal, sim->previous), 1.0 / dt));
@@ -435,24 +447,37 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
 
     /* push: each stride pushes toward the requested velocity; with no stride the feet brake */
     sc_vec3 along = v3_reject(velocity, up);
-    /* anchored legs hold the body within their reach: what IK could not close pulls it back */
+    /* the body keeps clear of the nearest surface (its underside whisker) */
+    sc_vec3 near_point, near_normal;
+    double clearance = CLEARANCE_SHARE * a->init_elev * c->scale;
+    if (sc_query_nearest(env->query, position, clearance, &near_point, &near_normal)) {
+        sc_vec3 away = v3_sub(position, near_point);
+        double gap = v3_len(away);
+        sc_vec3 dir = gap > 1e-12 ? v3_scale(away, 1.0 / gap) : near_normal;
+        force = v3_madd(force, dir, c->mass * omega_e * omega_e * (clearance - gap));
+        double closing = v3_dot(velocity, dir);
+        if (closing < 0)
+            force = v3_madd(force, dir, -c->mass * 2 * omega_e * closing);
+    }
+    /* anchored legs hold the body within their reach: what IK could not close, and extension
+       toward the end of the reach, pull it back */
     double omega_t = 2 * SC_PI * TETHER_HZ / c->time_scale;
+    double per_leg = c->mass * omega_t * omega_t;
     for (int i = 0; i < n; i++) {
         if (c->legs[i].state != SC_LEG_STANCE)
             continue;
-        /* bounded, so that a leg left far behind cannot fling the body */
-        sc_vec3 shortfall = c->legs[i].shortfall;
-        double limit = 0.1 * m->legs[i].info.length * c->scale;
-        if (v3_len(shortfall) > limit)
-            shortfall = v3_scale(v3_norm(shortfall), limit);
-        force = v3_madd(force, shortfall, c->mass * omega_t * omega_t);
-        /* and resist being stretched toward the end of their reach */
         sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
+        /* bounded, so that a leg left far behind cannot fling the body */
+        sc_vec3 pull = c->legs[i].shortfall;
+        double limit = 0.1 * m->legs[i].info.length * c->scale;
+        if (v3_len(pull) > limit)
+            pull = v3_scale(v3_norm(pull), limit);
         sc_vec3 span = v3_sub(c->legs[i].contact, coxa);
         double over = v3_len(span) - RESIST_SHARE * m->legs[i].reach * c->scale;
         if (over > 0)
-            force = v3_madd(force, v3_norm(span),
-                            c->mass * omega_t * omega_t * fmin(over, 0.1 * m->legs[i].reach * c->scale));
+            pull = v3_madd(pull, v3_norm(span), fmin(over, 0.1 * m->legs[i].reach * c->scale));
+        if (v3_len(pull) > 0)
+            force = v3_madd(force, pull, per_leg);
     }
     /* a stretched anchored leg holds the body back until it has stepped */
     int held = 0;
@@ -506,10 +531,26 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             /* anchoring: the stride ends where the target node strikes a surface (§5.4) */
             sim->elapsed += dt;
             sim->phase = sim->elapsed / sim->duration;
-            if (sweep(c, env, sim->previous, now, &point, &normal) &&
-                !(sim->phase < 0.2 && v3_dist(point, sim->origin) < 3 * c->foot_radius)) {
-                anchor(c, env, i, point, normal);
-                orient = 1;
+            sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
+            if (sim->touched) {
+                /* touched early: wait on the surface until the swing has lasted long enough */
+                if (sim->phase >= MIN_SWING_PHASE) {
+                    anchor(c, env, i, sim->touch_point, sim->touch_normal);
+                    orient = 1;
+                }
+            } else if (sweep(c, env, sim->previous, now, &point, &normal) &&
+                       v3_dot(normal, v3_sub(coxa, point)) > 0 &&
+                       !(sim->phase < 0.2 && v3_dist(point, sim->origin) < 3 * c->foot_radius)) {
+                if (sim->phase >= MIN_SWING_PHASE) {
+                    anchor(c, env, i, point, normal);
+                    orient = 1;
+                } else {
+                    sim->touched = 1;
+                    sim->touch_point = point;
+                    sim->touch_normal = normal;
+                    sc_physics_set_position(env->physics, sim->body, v3_madd(point, normal, c->foot_radius));
+                    sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
+                }
             } else if (sim->elapsed >= sim->duration) {
                 sim->state = SC_LEG_SEARCH;
                 sim->search_probe = 0;

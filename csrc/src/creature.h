@@ -28,6 +28,8 @@ typedef struct sc_leg_sim {
     double length, height;  /* scale of the path's x and y, metres */
     double duration, elapsed;
     double phase;           /* elapsed / duration now, or at the strike that anchored the leg */
+    int touched;            /* struck early: resting on touch_point until the swing may end */
+    sc_vec3 touch_point, touch_normal;
     int search_probe;       /* search reflex: probes tried so far */
     double angles[SC_MAX_LEG_JOINTS]; /* IK state, radians relative to rest */
 } sc_leg_sim;

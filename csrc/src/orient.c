@@ -4,6 +4,9 @@
 #include "creature.h"
 #include "vecmath.h"
 
+/* the largest change of target up one anchoring may ask for, radians */
+#define MAX_TURN (SC_PI / 4)
+
 /* weighted least-squares plane z = a x + b y + c in the body frame; returns 0 if degenerate */
 static int fit_plane(const sc_vec3 *p, const double *w, int n, sc_vec3 *normal)
 {
@@ -25,8 +28,10 @@ static int fit_plane(const sc_vec3 *p, const double *w, int n, sc_vec3 *normal)
         sxz += w[i] * dx * dz;
         syz += w[i] * dy * dz;
     }
+    /* feet nearly on one line (all along an edge) leave the plane's tilt undetermined */
     double det = sxx * syy - sxy * sxy;
-    if (fabs(det) < 1e-18)
+    double spread = 0.5 * (sxx + syy);
+    if (!(spread > 0) || det < 0.04 * spread * spread)
         return 0;
     double a = (sxz * syy - syz * sxy) / det;
     double b = (syz * sxx - sxz * sxy) / det;
@@ -69,8 +74,24 @@ void sc_orient_update(sc_creature *c, sc_vec3 position, sc_quat rotation)
     sc_vec3 accurate_up;
     c->orient_accurate = front_change > elev && fit_plane(local, weight, n, &accurate_up);
     sc_vec3 up_local = c->orient_accurate ? accurate_up : simple_up;
+    if (!c->orient_accurate && front_change > elev)
+        up_local = v3(0, 0, 0);
+    /* the surfaces under the feet lean the same way: their normals steady the estimate, and
+       carry it alone where the feet line up along an edge */
+    sc_vec3 normals = v3(0, 0, 0);
+    for (int i = 0; i < n; i++)
+        if (c->legs[i].state == SC_LEG_STANCE)
+            normals = v3_madd(normals, quat_rotate(inverse, c->legs[i].normal), weight[i]);
+    normals = v3_norm(normals);
+    up_local = v3_norm(v3_add(up_local, normals));
     if (v3_len(up_local) < 0.5 || up_local.z < 0.05)
         return;
+    /* one update turns the target at most MAX_TURN away from the body's up */
+    double angle = acos(fmin(1.0, up_local.z));
+    if (angle > MAX_TURN) {
+        sc_vec3 axis = v3_norm(v3_cross(v3(0, 0, 1), up_local));
+        up_local = quat_rotate(quat_axis_angle(axis, MAX_TURN), v3(0, 0, 1));
+    }
     c->target_up = quat_rotate(rotation, up_local);
 }
 
