@@ -302,13 +302,13 @@ def prepare(context: bpy.types.Context, armature: bpy.types.Object,
         elif mode == "PATH":
             pts = path_points(context, curve)
             try:
-                follower = steering.PathFollower(pts, lookahead=max(mean_leg, 1e-3))
+                follower = steering.PathFollower(pts, lookahead=max(2.0 * mean_leg, 4.0 * arrive))
             except ValueError as exc:
                 raise BakeError(f"path '{curve.name}': {exc}") from None
             steer.update(path=curve.name, speed=speed, arrive_radius=arrive)
             first = follower.goal(np.asarray(start_point, dtype=np.float64))
             world.set_steering(cid, mode="goal", goal=tuple(first), speed=speed,
-                               arrive_radius=arrive)
+                               arrive_radius=arrive if follower.at_end() else 0.0)
         elif mode == "VELOCITY":
             cruise = speed if speed > 0 else float(creature.data.get("MaxSpeed", 0.0))
             direction = steering.heading_direction(tuple(normal), heading)
@@ -341,6 +341,15 @@ def _read_row(world, cid: int, outputs: dict, row: int) -> None:
         array[row] = np.asarray(state[key], dtype=array.dtype).reshape(array.shape[1:])
 
 
+def _steer_along_path(prepared: Prepared) -> None:
+    # carrot ahead on the path; only the path's end is arrived at (slowing down, stopping)
+    position = np.asarray(prepared.world.body_state(prepared.creature_id)["position"])
+    goal = prepared.follower.goal(position)
+    arrive = prepared.steering["arrive_radius"] if prepared.follower.at_end() else 0.0
+    prepared.world.set_steering(prepared.creature_id, mode="goal", goal=tuple(goal),
+                                speed=prepared.steering["speed"], arrive_radius=arrive)
+
+
 def simulate(prepared: Prepared, progress: ProgressFn | None = None, chunk: int = 24) -> Simulation:
     """Steps the core over the frame range in chunks, filling per-frame arrays."""
     core = prepared.core
@@ -368,11 +377,7 @@ def simulate(prepared: Prepared, progress: ProgressFn | None = None, chunk: int 
             goals = [None] * prepared.world.creature_count
             goals[prepared.creature_id] = np.ascontiguousarray(prepared.goals[done:done + n])
         if prepared.follower is not None:
-            position = np.asarray(prepared.world.body_state(prepared.creature_id)["position"])
-            goal = prepared.follower.goal(position)
-            prepared.world.set_steering(prepared.creature_id, mode="goal", goal=tuple(goal),
-                                        speed=prepared.steering["speed"],
-                                        arrive_radius=prepared.steering["arrive_radius"])
+            _steer_along_path(prepared)
         out = [None] * prepared.world.creature_count
         out[prepared.creature_id] = views
         try:

@@ -190,6 +190,11 @@ def attributes_to_settings(data: dict, settings: ScuttleCreature, keep_mapping: 
             joint.stiffness = float(joint_values["stiffness"])
 
 
+def _f(value: float) -> float:
+    # Blender keeps single precision: 7 significant digits give back the value that was set
+    return float(f"{float(value):.7g}")
+
+
 def settings_to_attributes(settings: ScuttleCreature) -> dict:
     """The attributes dict the properties describe (to be validated by the core)."""
     try:
@@ -199,15 +204,14 @@ def settings_to_attributes(settings: ScuttleCreature) -> dict:
     data.update({"species": settings.species, attrs.LEG_COUNT_KEY: settings.leg_count,
                  "gait": settings.gait})
     for field in attrs.GLOBAL_FIELDS:
-        data[field.key] = round(float(getattr(settings, field.prop)), 9)
+        data[field.key] = _f(getattr(settings, field.prop))
     per_leg = {}
     for leg in settings.legs:
-        entry = {f.key: round(float(getattr(leg, f.prop)), 9) for f in attrs.LEG_FIELDS}
+        entry = {f.key: _f(getattr(leg, f.prop)) for f in attrs.LEG_FIELDS}
         entry["joints"] = {
-            j.segment: {"axis": [round(float(v), 9) for v in j.axis],
-                        "limits": [round(math.degrees(j.limit_min), 6),
-                                   round(math.degrees(j.limit_max), 6)],
-                        "stiffness": round(float(j.stiffness), 9)}
+            j.segment: {"axis": [_f(v) for v in j.axis],
+                        "limits": [_f(math.degrees(j.limit_min)), _f(math.degrees(j.limit_max))],
+                        "stiffness": _f(j.stiffness)}
             for j in leg.joints}
         per_leg[leg.name] = entry
     data["per_leg"] = per_leg

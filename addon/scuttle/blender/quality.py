@@ -48,7 +48,8 @@ class Surface:
 class TakeSamples:
     """Per-frame samples of a take: feet (F, L, 3), their signed heights and surface normals,
     depths of points along every leg (F, L, K), the root's world position (F, 3), its up axis
-    (F, 3), its height over the surface below (F,), and the rest leg lengths in world units."""
+    (F, 3), its height over the surface below (F,), its signed distance to the nearest surface
+    (F,), and the rest leg lengths in world units."""
 
     frames: list
     feet: np.ndarray
@@ -58,6 +59,7 @@ class TakeSamples:
     root: np.ndarray
     root_up: np.ndarray
     root_height: np.ndarray
+    root_clearance: np.ndarray
     leg_lengths: np.ndarray
 
     def quality(self, tolerance_fraction: float = 0.01) -> metrics.WalkQuality:
@@ -87,6 +89,7 @@ def sample_take(context: bpy.types.Context, armature_object: bpy.types.Object,
     root = np.zeros((len(frames), 3))
     root_up = np.zeros((len(frames), 3))
     root_height = np.zeros(len(frames))
+    root_clearance = np.zeros(len(frames))
     if root_name is not None:
         root_bone = armature_object.pose.bones[root_name]
     else:
@@ -127,7 +130,8 @@ def sample_take(context: bpy.types.Context, armature_object: bpy.types.Object,
             up = (mw.to_3x3().normalized() @ root_bone.matrix.to_3x3().normalized() @ up_in_bone)
             root_up[fi] = tuple(up.normalized())
             root_height[fi] = surface.height_below(head)
+            root_clearance[fi] = surface.signed_distance(head)[0]
     finally:
         scene.frame_set(current)
     return TakeSamples(frames, feet, heights, normals, depths, root, root_up, root_height,
-                       np.array(lengths))
+                       root_clearance, np.array(lengths))

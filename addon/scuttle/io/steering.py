@@ -123,3 +123,7 @@ class PathFollower:
         """The goal point for a creature at position; progress along the path never decreases."""
         self._progress = max(self._progress, self.project(position))
         return self.point_at(self._progress + self.lookahead)
+
+    def at_end(self) -> bool:
+        """True once the goal has reached the path's last point (time to arrive and stop)."""
+        return self._progress + self.lookahead >= self.length

@@ -1,0 +1,97 @@
+"""The headless entry point: bake on a built-in scene or an opened .blend, the report, and the
+import/export commands."""
+
+import json
+import os
+
+import bpy
+import numpy as np
+import pytest
+
+from conftest import error_lines, rig_path, run_cli
+from helpers import build_scene, import_rig
+
+
+def test_bake_builtin_stairs_scene(empty, tmp_path):
+    out, report = str(tmp_path / "stairs.blend"), str(tmp_path / "stairs.json")
+    result = run_cli("bake", "--rig", "huntsman", "--scene", "stairs", "--frames", "1-90",
+                     "--seed", "7", "--fps", "60", "--out", out, "--report", report)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert not error_lines(result)
+    assert "scuttle: baking huntsman: frame 89/89 (100%)" in result.stdout
+    assert "baked 'Take 1 · huntsman · seed 7'" in result.stdout
+    data = json.loads(open(report).read())
+    assert data["legs"] == ["L1", "L2", "L3", "L4", "R1", "R2", "R3", "R4"]
+    assert [f["frame"] for f in data["frames"]] == list(range(1, 91))
+    assert data["seed"] == 7 and data["take"] == "Take 1 · huntsman · seed 7"
+    leg = data["frames"][45]["legs"][3]
+    assert leg["state"] in ("stance", "swing", "search")
+    assert len(leg["target"]) == 3 and len(leg["contact"]) == 3
+    bpy.ops.wm.open_mainfile(filepath=out)
+    assert bpy.data.actions.get("Take 1 · huntsman · seed 7") is not None
+    arm = bpy.data.objects["huntsman"]
+    assert arm.animation_data.action.name == "Take 1 · huntsman · seed 7"
+    assert (bpy.context.scene.frame_start, bpy.context.scene.frame_end) == (1, 90)
+    assert {"Ground", "Stairs"} <= set(bpy.data.collections["Scuttle Environment"].objects.keys())
+    assert "Cube" not in bpy.data.objects
+
+
+def test_bake_opened_blend_in_place(empty, tmp_path):
+    _, collection = build_scene("flat")
+    armature = import_rig("huntsman")
+    goal = bpy.data.objects.new("Target", None)
+    goal.location = (0.4, 0.1, 0.0)
+    bpy.context.scene.collection.objects.link(goal)
+    path = str(tmp_path / "mine.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path, check_existing=False)
+    result = run_cli("bake", "--armature", "huntsman", "--goal", "Target", "--frames", "1-60",
+                     "--environment", collection.name, blend=path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    bpy.ops.wm.open_mainfile(filepath=path)
+    take = bpy.data.objects["huntsman"].animation_data.action
+    assert take.name == "Take 1 · huntsman · seed 1"
+    assert json.loads(take["scuttle_steering"])["goal_object"] == "Target"
+    del armature
+
+
+def test_heading_and_start(empty, tmp_path):
+    out = str(tmp_path / "h.blend")
+    result = run_cli("bake", "--rig", "huntsman", "--scene", "flat", "--frames", "1-2",
+                     "--start", "0.2,-0.3,0.05", "--heading", "90", "--speed", "0",
+                     "--out", out)
+    assert result.returncode == 0, result.stderr[-3000:]
+    bpy.ops.wm.open_mainfile(filepath=out)
+    arm = bpy.data.objects["huntsman"]
+    bpy.context.scene.frame_set(1)
+    root = arm.pose.bones["cephalothorax"]
+    world = arm.matrix_world @ root.matrix
+    head = world.translation
+    assert abs(head.x - 0.2) < 0.01 and abs(head.y + 0.3) < 0.01 and head.z < 0.02
+    # the cephalothorax bone points backwards (rigs/README.md): facing +Y, it points to -Y
+    backwards = world.to_3x3().col[1]
+    assert backwards.normalized().dot((0, -1, 0)) > 0.95
+
+
+def test_import_and_export_commands(tmp_path):
+    blend = str(tmp_path / "rig.blend")
+    result = run_cli("import-skeleton", rig_path("tarantula"), "--scale", "2", "--out", blend)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "imported tarantula (42 bones)" in result.stdout
+    xml = str(tmp_path / "t.skeleton.xml")
+    result = run_cli("export-skeleton", "--armature", "tarantula", "--out", xml, blend=blend)
+    assert result.returncode == 0, result.stderr[-3000:]
+    from scuttle.io import extension
+
+    core = extension.load()
+    a, b = core.Skeleton.load(rig_path("tarantula")), core.Skeleton.load(xml)
+    assert list(a.names) == list(b.names)
+    np.testing.assert_allclose(np.array(a.positions), np.array(b.positions), atol=1e-6)
+    bad = run_cli("export-skeleton", "--armature", "nobody", "--out", xml, blend=blend)
+    assert bad.returncode != 0 and len(error_lines(bad)) == 1
+
+
+def test_unknown_command_is_one_line():
+    result = run_cli("dance")
+    assert result.returncode != 0
+    lines = error_lines(result)
+    assert len(lines) == 1 and "invalid choice: 'dance'" in lines[0]
