@@ -38,6 +38,19 @@ build() {
     echo "== building into build/"
     cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
     cmake --build build -j "$JOBS"
+    # make the add-on available to this machine's Blender: link it into the user add-ons folder
+    local blender_version addons
+    blender_version=$(blender --version 2>/dev/null | sed -n 's/^Blender \([0-9]*\.[0-9]*\).*/\1/p' | head -n 1)
+    if [ -n "$blender_version" ]; then
+        addons="${XDG_CONFIG_HOME:-$HOME/.config}/blender/$blender_version/scripts/addons"
+        mkdir -p "$addons"
+        if [ -L "$addons/scuttle" ] || [ ! -e "$addons/scuttle" ]; then
+            ln -sfn "$ROOT/addon/scuttle" "$addons/scuttle"
+            echo "== add-on linked: $addons/scuttle -> addon/scuttle (blender --addons scuttle)"
+        else
+            echo "== $addons/scuttle exists and is not a link: left as it is" >&2
+        fi
+    fi
 }
 
 test_c() {
@@ -72,6 +85,22 @@ test_fuzz() {
     done
 }
 
+test_blender() {
+    echo "== Blender add-on tests (pytest inside blender -b)"
+    blender -b --factory-startup --python-exit-code 1 -P tests/blender/run.py
+}
+
+demo_blender() {
+    echo "== demo: a huntsman climbing the stairs, baked in Blender, contact sheet with Cycles"
+    mkdir -p out
+    blender -b --factory-startup --python-exit-code 1 -P addon/scuttle/cli.py -- \
+        bake --rig huntsman --scene stairs --frames 1-600 --fps 60 --seed 7 \
+        --out out/demo.blend --report out/demo.json
+    blender -b out/demo.blend --factory-startup --python-exit-code 1 -P addon/scuttle/cli.py -- \
+        contact-sheet --frames 1,120,240,360,480,600 --size 320x180 --samples 16 --out out/demo.png
+    echo "== out/demo.blend (open it and press play), out/demo.png, out/demo.json"
+}
+
 # everything below uses Debian's toolchain and python (the one Blender runs)
 PATH=$(clean_path)
 export PATH
@@ -83,9 +112,10 @@ case "$MODE" in
         test_c
         test_sanitizers
         test_fuzz
+        test_blender
         ;;
     demo)
-        ./build/scuttle_demo "$ROOT"
+        demo_blender
         ;;
     bench)
         for b in build/bench_*; do "$b" "$ROOT"; done

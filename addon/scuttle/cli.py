@@ -2,8 +2,8 @@
 
     blender -b [FILE.blend] --factory-startup --python-exit-code 1 -P addon/scuttle/cli.py -- COMMAND [options]
 
-Commands: ``bake``, ``import-skeleton``, ``export-skeleton`` (``--help`` after a command lists its
-options). On success the exit code is 0; on any error one line ``scuttle: error: ...`` naming
+Commands: ``bake``, ``import-skeleton``, ``export-skeleton`` and ``contact-sheet`` (``--help``
+after a command lists its options). On success the exit code is 0; on any error one line ``scuttle: error: ...`` naming
 what was wrong goes to stderr, the exit code is 2 and no output file is written.
 """
 
@@ -93,6 +93,15 @@ def _parser() -> argparse.ArgumentParser:
     exp.add_argument("--up", default="+Y", help="the file's up axis (default +Y)")
     exp.add_argument("--forward", default="-Z", help="the file's forward axis (default -Z)")
     exp.add_argument("--out", required=True, help="PATH.skeleton.xml to write")
+
+    sheet = sub.add_parser("contact-sheet", help="render frames of a take into one PNG (Cycles)")
+    sheet.add_argument("--armature", help="armature object (default: the only one)")
+    sheet.add_argument("--frames", help="comma-separated frames (default: six spread over the "
+                       "scene's range)")
+    sheet.add_argument("--size", default="320x180", help="size of one frame, WxH")
+    sheet.add_argument("--samples", type=int, default=16, help="Cycles samples per frame")
+    sheet.add_argument("--columns", type=int, default=3, help="frames per row")
+    sheet.add_argument("--out", required=True, help="PATH.png to write")
     return parser
 
 
@@ -389,18 +398,57 @@ def cmd_export(args) -> int:
     return 0
 
 
+def cmd_sheet(args) -> int:
+    import bpy
+
+    from scuttle.blender.contact_sheet import render_sheet
+
+    out = _check_out_file(args.out, "image")
+    if not out.endswith(".png"):
+        raise CliError(f"contact sheet {args.out} must end in .png")
+    try:
+        width, height = (int(v) for v in args.size.lower().split("x"))
+    except ValueError:
+        raise CliError(f"--size '{args.size}' is not WxH") from None
+    if width < 16 or height < 16 or args.samples < 1 or args.columns < 1:
+        raise CliError("--size must be at least 16x16, --samples and --columns at least 1")
+    armature = _find_armature(args.armature)
+    scene = bpy.context.scene
+    if args.frames:
+        try:
+            frames = [int(f) for f in args.frames.split(",")]
+        except ValueError:
+            raise CliError(f"--frames '{args.frames}' is not a list of frame numbers") from None
+    else:
+        import numpy as np
+
+        frames = [round(v) for v in np.linspace(scene.frame_start, scene.frame_end, 6)]
+    render_sheet(bpy.context, armature, frames, out, width, height, args.samples, args.columns)
+    print(f"scuttle: contact sheet of frames {', '.join(map(str, frames))} -> {out}", flush=True)
+    return 0
+
+
 def main(argv: list[str]) -> int:
     """Runs one command; returns the process exit code."""
     parser = _parser()
     try:
         args = parser.parse_args(_script_args(argv))
         if args.command is None:
-            raise CliError("give a command: bake, import-skeleton or export-skeleton")
+            raise CliError("give a command: bake, import-skeleton, export-skeleton or "
+                           "contact-sheet")
         _enable_addon()
-        return {"bake": cmd_bake, "import-skeleton": cmd_import,
-                "export-skeleton": cmd_export}[args.command](args)
+        return {"bake": cmd_bake, "import-skeleton": cmd_import, "export-skeleton": cmd_export,
+                "contact-sheet": cmd_sheet}[args.command](args)
     except CliError as exc:
         print(f"scuttle: error: {exc}", file=sys.stderr, flush=True)
+        return EXIT_ERROR
+    except Exception as exc:  # an internal error: still one line (the traceback on request)
+        if os.environ.get("SCUTTLE_DEBUG"):
+            import traceback
+
+            traceback.print_exc()
+        print(f"scuttle: error: internal error: {type(exc).__name__}: {exc}", file=sys.stderr,
+              flush=True)
         return EXIT_ERROR
 
 

@@ -78,3 +78,18 @@ def test_presets_apply_and_save(empty, core, tmp_path):
     except RuntimeError as exc:
         assert "broken.json:1:" in str(exc) and "MaxSpeed" in str(exc)
     assert abs(obj.scuttle.max_speed - 0.123) < 1e-6
+
+
+def test_blender_finds_the_installed_addon():
+    import subprocess
+
+    from conftest import clean_env
+
+    check = ("import bpy, sys; "
+             "sys.exit(0 if hasattr(bpy.types.Object, 'scuttle') and "
+             "hasattr(bpy.ops.scuttle, 'bake') else 3)")
+    run = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "--addons", "scuttle",
+                          "--python-exit-code", "1", "--python-expr", check],
+                         capture_output=True, text=True, env=clean_env(), timeout=120)
+    assert run.returncode == 0, ("blender --addons scuttle did not load the add-on (run "
+                                 "./setup_build.sh to link it):\n" + run.stderr[-2000:])

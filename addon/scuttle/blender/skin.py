@@ -9,7 +9,7 @@ import numpy as np
 from ..io.skin import PART_NAMES, build_skin
 from . import armature as arm
 
-_COLORS = {"Body": (0.23, 0.16, 0.1, 1.0), "Legs": (0.33, 0.24, 0.15, 1.0)}
+_COLORS = {"Body": (0.075, 0.045, 0.025, 1.0), "Legs": (0.11, 0.07, 0.04, 1.0)}
 
 
 def _material(name: str) -> bpy.types.Material:
