@@ -13,6 +13,8 @@
 #define ELEVATION_ZETA 0.9
 /* anchored legs tether the body at this frequency (Hz at scale 1) where IK falls short */
 #define TETHER_HZ 6.0
+/* the body never pulls an anchored foot farther than this share of the leg's reach */
+#define HOLD_SHARE 0.93
 /* a swing lasts at least this share of its path before it may anchor */
 #define MIN_SWING_PHASE 0.3
 /* the body origin keeps this share of initElev from any surface */
@@ -328,6 +330,10 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
        that is higher, lower, tilted or behind an obstacle */
     sc_vec3 coxa = v3_add(body_then, quat_rotate(rotation, v3_scale(ml->coxa_body, c->scale)));
     double reach = ml->reach * c->scale;
+    /* never aim past the comfortable reach of the coxa */
+    sc_vec3 out = v3_sub(landing, coxa);
+    if (v3_len(out) > RESIST_SHARE * reach)
+        landing = v3_madd(coxa, v3_norm(out), RESIST_SHARE * reach);
     sc_vec3 hold, hold_normal;
     int found = find_foothold(env, coxa, landing, up, forward, reach, &hold, &hold_normal);
     sc_vec3 step = v3_reject(v3_sub(v3_madd(found ? hold : landing, up, c->foot_radius), origin), up);
@@ -514,6 +520,12 @@ static int sweep(const sc_creature *c, const sc_creature_env *env, sc_vec3 a, sc
     return 0;
 }
 
+/* a swing may anchor after a share of its path and two animation frames */
+static int swing_long_enough(const sc_leg_sim *sim, const sc_creature_env *env)
+{
+    return sim->phase >= MIN_SWING_PHASE && sim->elapsed >= 2.0 * env->frame_dt - 1e-12;
+}
+
 void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt)
 {
     const sc_model *m = c->model;
@@ -534,14 +546,14 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
             if (sim->touched) {
                 /* touched early: wait on the surface until the swing has lasted long enough */
-                if (sim->phase >= MIN_SWING_PHASE) {
+                if (swing_long_enough(sim, env)) {
                     anchor(c, env, i, sim->touch_point, sim->touch_normal);
                     orient = 1;
                 }
             } else if (sweep(c, env, sim->previous, now, &point, &normal) &&
                        v3_dot(normal, v3_sub(coxa, point)) > 0 &&
                        !(sim->phase < 0.2 && v3_dist(point, sim->origin) < 3 * c->foot_radius)) {
-                if (sim->phase >= MIN_SWING_PHASE) {
+                if (swing_long_enough(sim, env)) {
                     anchor(c, env, i, point, normal);
                     orient = 1;
                 } else {
@@ -579,6 +591,30 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
     }
     if (orient)
         sc_orient_update(c, position, rotation);
+
+    /* the anchored legs are the body's tethers: where the body has drifted past a leg's reach,
+       it is put back within it, and loses its speed away from that foot */
+    for (int pass = 0; pass < 2; pass++) {
+        sc_vec3 shift = v3(0, 0, 0);
+        for (int i = 0; i < n; i++) {
+            if (c->legs[i].state != SC_LEG_STANCE)
+                continue;
+            sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
+            sc_vec3 span = v3_sub(c->legs[i].contact, coxa);
+            double over = v3_len(span) - HOLD_SHARE * m->legs[i].reach * c->scale;
+            if (over > 0)
+                shift = v3_madd(shift, v3_norm(span), over);
+        }
+        if (v3_len(shift) < 1e-12)
+            break;
+        position = v3_add(position, shift);
+        sc_physics_set_position(env->physics, c->body, position);
+        sc_vec3 velocity = sc_physics_velocity(env->physics, c->body);
+        sc_vec3 dir = v3_norm(shift);
+        double away = v3_dot(velocity, dir);
+        if (away < 0)
+            sc_physics_set_velocity(env->physics, c->body, v3_madd(velocity, dir, -away));
+    }
 }
 
 void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
@@ -600,6 +636,14 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
         sc_vec3 parent_pos = v3_add(position, quat_rotate(root_rotation, v3_scale(rel, c->scale)));
         sc_quat parent_rot = quat_mul(root_rotation, rel_rot);
         sc_vec3 target = foot_of(c, env, i, up);
+        /* a swinging foot is only asked for what the leg can reach */
+        if (c->legs[i].state != SC_LEG_STANCE) {
+            sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(leg->coxa_body, c->scale)));
+            sc_vec3 out = v3_sub(target, coxa);
+            double most = RESIST_SHARE * leg->reach * c->scale;
+            if (v3_len(out) > most)
+                target = v3_madd(coxa, v3_norm(out), most);
+        }
         /* the knees stay above the surface the foot stands on (or last stood on) */
         def.use_floor = 1;
         def.floor_point = c->legs[i].contact;

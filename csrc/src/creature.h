@@ -60,6 +60,7 @@ typedef struct sc_creature_env {
     sc_physics *physics;
     const sc_query *query;
     sc_vec3 gravity;
+    double frame_dt; /* the caller's step (one animation frame): a swing spans at least two */
 } sc_creature_env;
 
 /* places a new creature on the surface nearest def->position and creates its bodies */

@@ -69,12 +69,13 @@ static int solve3(const double a[3][3], const double b[3], double x[3])
 
 static double clamp(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
-/* deepest joint (past the coxa) below the floor plane of def, or 0 */
-static double floor_depth(const sc_ik_def *def, const sc_vec3 *joint_pos, int n)
+/* deepest joint past the coxa, or the foot, below the floor plane of def, or 0 */
+static double floor_depth(const sc_ik_def *def, const sc_vec3 *joint_pos, sc_vec3 end, int n)
 {
     double deepest = 0;
-    for (int i = 1; def->use_floor && i < n; i++) {
-        double depth = -v3_dot(v3_sub(joint_pos[i], def->floor_point), def->floor_normal);
+    for (int i = 1; def->use_floor && i <= n; i++) {
+        sc_vec3 point = i < n ? joint_pos[i] : end;
+        double depth = -v3_dot(v3_sub(point, def->floor_point), def->floor_normal);
         if (depth > deepest)
             deepest = depth;
     }
@@ -100,7 +101,9 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
        to the limits; of the starts that reach the target keep the one nearest the rest pose,
        which keeps the knees up as the rig has them */
     double tolerance = def->tolerance * leg->info.length * scale;
-    if (result.error > tolerance) {
+    sc_vec3 coxa = v3_add(*parent_position, quat_rotate(*parent_rotation, v3_scale(leg->offsets[0], scale)));
+    int within_reach = v3_dist(coxa, *target) < leg->info.length * scale;
+    if (result.error > tolerance && within_reach) {
         double best_bend = 1e300;
         for (int start = 0; start < 5; start++) {
             double fresh[SC_MAX_LEG_JOINTS], bend = 0;
@@ -145,8 +148,10 @@ static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_q
     sc_vec3 end = chain_pose(leg, parent_pos, parent_rot, scale, angles, joint_pos, joint_axis);
     sc_vec3 error = v3_sub(target, end);
     int iteration = 0;
+    double last_residual = 1e300;
+    int stalled = 0;
     for (; iteration < def->max_iterations &&
-           (v3_len(error) > tolerance || floor_depth(def, joint_pos, n) > tolerance);
+           (v3_len(error) > tolerance || floor_depth(def, joint_pos, end, n) > tolerance);
          iteration++) {
         /* jacobian columns; a joint held at a limit and pushed further drops out */
         sc_vec3 column[SC_MAX_LEG_JOINTS];
@@ -167,7 +172,14 @@ static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_q
                 for (int k = 0; k < 3; k++)
                     a[r][k] += inv_weight[j] * c[r] * c[k];
         }
-        double e[3] = {error.x, error.y, error.z}, y[3];
+        /* a foot below the floor is asked back above it first */
+        sc_vec3 task = error;
+        if (def->use_floor) {
+            double below = -v3_dot(v3_sub(end, def->floor_point), def->floor_normal);
+            if (below > 0)
+                task = v3_madd(task, def->floor_normal, 2 * below);
+        }
+        double e[3] = {task.x, task.y, task.z}, y[3];
         if (!solve3(a, e, y))
             break;
         /* pull toward rest projected on the null space: z - W^-1 J^T A^-1 J z */
@@ -176,14 +188,16 @@ static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_q
             z[j] = -def->rest_pull * angles[j] * inv_weight[j];
         /* joints below the floor plane rise, also through the null space */
         if (def->use_floor) {
-            for (int i = 1; i < n; i++) {
-                double depth = -v3_dot(v3_sub(joint_pos[i], def->floor_point), def->floor_normal);
+            for (int i = 1; i <= n; i++) {
+                /* the joints past the coxa, and the foot itself */
+                sc_vec3 point = i < n ? joint_pos[i] : end;
+                double depth = -v3_dot(v3_sub(point, def->floor_point), def->floor_normal);
                 if (depth <= 0)
                     continue;
                 double g[SC_MAX_LEG_JOINTS], norm = 0;
                 for (int k = 0; k < i; k++) {
                     g[k] = v3_dot(def->floor_normal,
-                                  v3_cross(joint_axis[k], v3_sub(joint_pos[i], joint_pos[k])));
+                                  v3_cross(joint_axis[k], v3_sub(point, joint_pos[k])));
                     norm += g[k] * g[k];
                 }
                 for (int k = 0; k < i && norm > 1e-18; k++)
@@ -206,6 +220,12 @@ static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_q
         }
         end = chain_pose(leg, parent_pos, parent_rot, scale, angles, joint_pos, joint_axis);
         error = v3_sub(target, end);
+        /* stop once an iteration no longer helps: the target is out of reach or blocked */
+        double residual = v3_len(error) + floor_depth(def, joint_pos, end, n);
+        stalled = residual > 0.99 * last_residual ? stalled + 1 : 0;
+        if (stalled >= 3)
+            break;
+        last_residual = residual;
     }
     result.error = v3_len(error);
     result.iterations = iteration;

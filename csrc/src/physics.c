@@ -234,11 +234,6 @@ void sc_physics_add_torque(sc_physics *p, int body, sc_vec3 t)
     dBodyAddTorque(p->bodies[body], t.x, t.y, t.z);
 }
 
-void sc_physics_add_force_at(sc_physics *p, int body, sc_vec3 f, sc_vec3 at)
-{
-    dBodyAddForceAtPos(p->bodies[body], f.x, f.y, f.z, at.x, at.y, at.z);
-}
-
 double sc_physics_inertia(const sc_physics *p, int body)
 {
     dMass mass;

@@ -34,9 +34,6 @@ void sc_physics_set_velocity(sc_physics *physics, int body, sc_vec3 velocity);
 void sc_physics_add_force(sc_physics *physics, int body, sc_vec3 force);
 void sc_physics_add_torque(sc_physics *physics, int body, sc_vec3 torque);
 
-/* adds a force applied at a world point, which also turns the body */
-void sc_physics_add_force_at(sc_physics *physics, int body, sc_vec3 force, sc_vec3 point);
-
 /* mean principal moment of inertia of a body, kg m^2 */
 double sc_physics_inertia(const sc_physics *physics, int body);
 

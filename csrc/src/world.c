@@ -12,6 +12,7 @@ struct sc_world {
     sc_physics *physics;
     sc_query *query;
     int committed;
+    double frame_dt; /* the last step's dt */
     int creature_count;
     sc_creature *creatures; /* def.max_creatures slots, reserved at creation */
 };
@@ -38,7 +39,7 @@ sc_creature_def sc_default_creature_def(void)
 
 static sc_creature_env env_of(const sc_world *w)
 {
-    sc_creature_env env = {w->physics, w->query, w->def.gravity};
+    sc_creature_env env = {w->physics, w->query, w->def.gravity, w->frame_dt};
     return env;
 }
 
@@ -161,6 +162,7 @@ sc_status sc_world_step(sc_world *w, double dt, char *err, size_t err_len)
         return sc_fail(SC_ERR_INVALID, err, err_len, "world: step dt must be > 0");
     if (!w->committed)
         return sc_fail(SC_ERR_STATE, err, err_len, "world: commit before stepping");
+    w->frame_dt = dt;
     sc_creature_env env = env_of(w);
     double h = dt / w->def.substeps;
     for (int s = 0; s < w->def.substeps; s++) {

@@ -35,8 +35,11 @@ int main(void)
     out.targets = targets;
     out.contacts = contacts;
     sc_world_read_creature(world, id, &out);
-    for (int l = 0; l < legs; l++)
+    for (int l = 0; l < legs; l++) {
         previous[l] = states[l];
+        for (int c = 0; c < 3; c++)
+            held[3 * l + c] = targets[3 * l + c];
+    }
     int strikes = 0, strikes_at_half = 0, moved_while_anchored = 0, off_ground = 0;
     double lowest = 1, highest = 0;
     for (int f = 0; f < 240; f++) {
