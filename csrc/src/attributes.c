@@ -831,12 +831,43 @@ static sc_status jsmn_failure(parse_ctx *c, int r, size_t pos)
     return syntax(c, pos, what);
 }
 
+/* bounds the nesting before jsmn runs: jsmn walks up from the last token at every closing
+   bracket, which is quadratic for deep input. The scan lexes as jsmn does in strict mode (strings
+   with their escapes; primitives running to whitespace, ',', ']' or '}'), so both see the same
+   brackets. */
+static sc_status check_nesting(parse_ctx *c)
+{
+    int depth = 0;
+    for (size_t i = c->skip; i < c->size; i++) {
+        char ch = c->data[i];
+        if (ch == '"') {
+            for (i++; i < c->size && c->data[i] != '"'; i++)
+                if (c->data[i] == '\\')
+                    i++;
+        } else if (ch == '{' || ch == '[') {
+            if (++depth > ATTR_MAX_DEPTH)
+                return syntax(c, i, "nested deeper than 64 levels");
+        } else if (ch == '}' || ch == ']') {
+            if (depth > 0)
+                depth--;
+        } else if (ch == '-' || (ch >= '0' && ch <= '9') || ch == 't' || ch == 'f' || ch == 'n') {
+            while (i + 1 < c->size && !is_space(c->data[i + 1]) && c->data[i + 1] != ',' &&
+                   c->data[i + 1] != ']' && c->data[i + 1] != '}')
+                i++;
+        }
+    }
+    return SC_OK;
+}
+
 static sc_status tokenize(parse_ctx *c)
 {
     const char *nul = memchr(c->data, '\0', c->size);
     if (nul)
         return syntax(c, (size_t)(nul - c->data), "NUL byte");
     c->skip = c->size >= 3 && memcmp(c->data, "\xEF\xBB\xBF", 3) == 0 ? 3 : 0;
+    sc_status st = check_nesting(c);
+    if (st != SC_OK)
+        return st;
     const char *js = c->data + c->skip;
     size_t len = c->size - c->skip;
     /* every token starts at a byte of its own, so len + 1 tokens always suffice */
@@ -867,7 +898,7 @@ static sc_status tokenize(parse_ctx *c)
         c->tok[i].end += (int)c->skip;
     }
     /* one value, nothing but whitespace around it */
-    sc_status st = check_gap(c, c->skip, tok_begin(&c->tok[0]), 0, 0);
+    st = check_gap(c, c->skip, tok_begin(&c->tok[0]), 0, 0);
     int next = 0;
     if (st == SC_OK)
         st = verify_value(c, 0, 0, &next);

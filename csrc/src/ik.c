@@ -97,20 +97,23 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
     const sc_model_leg *leg = &model->legs[leg_index];
     int n = leg->info.joint_count;
     sc_ik_result result = solve_from(leg, *parent_position, *parent_rotation, scale, *target, def, angles);
-    /* a warm start can sit in a corner of the limits: try the rest pose and poses bent halfway
-       to the limits; of the starts that reach the target keep the one nearest the rest pose,
+    /* a warm start can sit in a corner of the limits: try the rest pose and poses bent toward
+       the limits; of the starts that reach the target keep the one nearest the rest pose,
        which keeps the knees up as the rig has them */
     double tolerance = def->tolerance * leg->info.length * scale;
     sc_vec3 coxa = v3_add(*parent_position, quat_rotate(*parent_rotation, v3_scale(leg->offsets[0], scale)));
     int within_reach = v3_dist(coxa, *target) < leg->info.length * scale;
     if (result.error > tolerance && within_reach) {
         double best_bend = 1e300;
-        for (int start = 0; start < 5; start++) {
+        for (int start = 0; start < 9; start++) {
             double fresh[SC_MAX_LEG_JOINTS], bend = 0;
+            /* rest, then four patterns of bending toward the limits, halfway and most of the way */
+            int pattern = (start - 1) % 4;
+            double depth = start <= 4 ? 0.5 : 0.85;
             for (int j = 0; j < n; j++) {
                 const sc_model_joint *joint = &leg->joints[j];
-                int up = start == 1 || (start == 3 && j % 2 == 0) || (start == 4 && j % 2);
-                fresh[j] = start == 0 ? 0.0 : 0.5 * (up ? joint->upper : joint->lower);
+                int up = pattern == 0 || (pattern == 2 && j % 2 == 0) || (pattern == 3 && j % 2);
+                fresh[j] = start == 0 ? 0.0 : depth * (up ? joint->upper : joint->lower);
             }
             sc_ik_result retry = solve_from(leg, *parent_position, *parent_rotation, scale, *target,
                                             def, fresh);

@@ -252,13 +252,14 @@ static void check_out_kept(void)
     CHECK(strcmp(a.species, "kept") == 0 && a.leg_count == 6 && a.max_speed == 0.5);
 }
 
-/* nesting is bounded (no deep recursion), and the limit is reported as a syntax error */
+/* nesting is bounded before tokenising (jsmn is quadratic in depth), at the 65th level; brackets
+   inside strings and bare words do not count */
 static void check_deep_nesting(void)
 {
-    enum { DEPTH = 5000 };
+    enum { DEPTH = 1 << 20 };
+    const char *prefix = "{\"species\": \"x\", \"legs\": 8, \"mass\": "; /* 36 characters */
     char *text = malloc(2 * DEPTH + 64);
-    size_t n = 0;
-    n += (size_t)sprintf(text, "{\"species\": \"x\", \"legs\": 8, \"mass\": ");
+    size_t n = (size_t)sprintf(text, "%s", prefix);
     for (int i = 0; i < DEPTH; i++)
         text[n++] = '[';
     for (int i = 0; i < DEPTH; i++)
@@ -267,7 +268,36 @@ static void check_deep_nesting(void)
     char err[256] = "";
     sc_attributes a;
     sc_status st = sc_attributes_parse_json(text, n, "deep.json", &a, err, sizeof err);
-    CHECKF(st == SC_ERR_PARSE && strstr(err, "deep.json:1:") == err && strstr(err, "syntax error"),
+    /* the root object is level 1, so the 64th '[' (column 36 + 64) is level 65 */
+    CHECKF(st == SC_ERR_PARSE &&
+               strcmp(err, "deep.json:1:100: syntax error: nested deeper than 64 levels") == 0,
+           "%d %s", st, err);
+
+    /* 64 levels are fine as far as nesting goes (then mass is not a number) */
+    n = (size_t)sprintf(text, "%s", prefix);
+    for (int i = 0; i < 63; i++)
+        text[n++] = '[';
+    for (int i = 0; i < 63; i++)
+        text[n++] = ']';
+    text[n++] = '}';
+    st = sc_attributes_parse_json(text, n, "deep.json", &a, err, sizeof err);
+    CHECKF(st == SC_ERR_PARSE && strstr(err, "deep.json:1:37: mass: expected a number") == err,
+           "%d %s", st, err);
+
+    /* brackets in a string, and in a bare word, are no nesting */
+    n = (size_t)sprintf(text, "{\"species\": \"x\", \"legs\": 8, \"gait\": \"");
+    for (int i = 0; i < 100; i++)
+        text[n++] = '[';
+    n += (size_t)sprintf(text + n, "\\\"\"}");
+    st = sc_attributes_parse_json(text, n, "deep.json", &a, err, sizeof err);
+    CHECKF(st == SC_ERR_INVALID && strstr(err, "deep.json:1:37: gait: unknown gait") == err,
+           "%d %s", st, err);
+    n = (size_t)sprintf(text, "{\"species\": \"x\", \"legs\": t");
+    for (int i = 0; i < 100; i++)
+        text[n++] = '[';
+    text[n++] = '}';
+    st = sc_attributes_parse_json(text, n, "deep.json", &a, err, sizeof err);
+    CHECKF(st == SC_ERR_PARSE && strcmp(err, "deep.json:1:26: syntax error: invalid literal") == 0,
            "%d %s", st, err);
     free(text);
 }

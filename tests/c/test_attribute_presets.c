@@ -140,15 +140,16 @@ static void check_preset_overrides(void)
     if (load_preset("huntsman", &h)) {
         loaded++;
         CHECK(h.leg_count == 8 && h.gait == SC_GAIT_TETRAPOD);
-        const double stride[4] = {0.0185, 0.02, 0.0155, 0.017}; /* legs I..IV; IV = default */
+        const double stride[4] = {0.028, 0.03, 0.024, 0.026}; /* legs I..IV; IV = default */
+        const double femur_min[4] = {-75, -65, -65, -65}, femur_max[4] = {45, 30, 45, 45};
         for (int l = 0; l < 8; l++) {
             CHECKF(near(h.legs[l].max_stride, stride[l % 4]), "huntsman %s: %g", h.legs[l].name,
                    h.legs[l].max_stride);
             const sc_joint_attr *femur = sc_attributes_joint(&h, l, "femur");
-            CHECK(femur->limit_min == (l % 4 == 0 ? -50 : -40));
-            CHECK(femur->limit_max == 25); /* partial override keeps max */
-            CHECK(femur->stiffness == 1.0);
-            CHECK(h.legs[l].max_height == 0.0025);
+            CHECK(femur->limit_min == femur_min[l % 4]);
+            CHECK(femur->limit_max == femur_max[l % 4]);
+            CHECK(femur->stiffness == 1.0); /* an override of limits alone keeps the stiffness */
+            CHECK(h.legs[l].max_height == 0.005);
         }
     }
     if (load_preset("tarantula", &t)) {

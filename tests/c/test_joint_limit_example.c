@@ -25,6 +25,8 @@ static sc_skeleton *make_octopod(void)
     rotations[0] = cos(-PI / 4), rotations[1] = 0, rotations[2] = 0, rotations[3] = sin(-PI / 4);
     names[1] = "abdomen";
     parents[1] = 0;
+    /* behind the root, whose +Y is forward */
+    positions[3 * 1 + 1] = -0.01;
     /* the abdomen points backward: 180 degrees about the root's z */
     rotations[4] = 0, rotations[5] = 0, rotations[6] = 0, rotations[7] = 1;
     int b = 2;
