@@ -93,3 +93,87 @@ def test_blender_finds_the_installed_addon():
                          capture_output=True, text=True, env=clean_env(), timeout=120)
     assert run.returncode == 0, ("blender --addons scuttle did not load the add-on (run "
                                  "./setup_build.sh to link it):\n" + run.stderr[-2000:])
+
+
+class _Layout:
+    """Stands in for UILayout in background mode: checks every property, operator and menu the
+    panels name, so a typo fails here instead of in the sidebar."""
+
+    def __init__(self, calls):
+        self.calls = calls
+        self.use_property_split = False
+        self.scale_y = 1.0
+
+    def _child(self, *args, **kwargs):
+        return _Layout(self.calls)
+
+    row = column = box = split = _child
+
+    def label(self, **kwargs):
+        self.calls.append(("label", kwargs.get("text")))
+
+    def separator(self, **kwargs):
+        pass
+
+    def prop(self, data, name, **kwargs):
+        assert name in data.bl_rna.properties, f"{type(data).__name__} has no property {name}"
+        self.calls.append(("prop", name))
+
+    def prop_search(self, data, name, search_data, search_name, **kwargs):
+        assert name in data.bl_rna.properties and search_name in search_data.bl_rna.properties
+
+    def operator(self, idname, **kwargs):
+        module, op = idname.split(".")
+        rna = getattr(getattr(bpy.ops, module), op).get_rna_type()
+        self.calls.append(("operator", idname))
+        return _OpProps(rna)
+
+    def menu(self, idname, **kwargs):
+        assert hasattr(bpy.types, idname), idname
+
+    def template_list(self, listtype, list_id, data, prop, active_data, active_prop, **kwargs):
+        assert hasattr(bpy.types, listtype)
+        assert prop in data.bl_rna.properties and active_prop in active_data.bl_rna.properties
+
+
+class _OpProps:
+    def __init__(self, rna):
+        object.__setattr__(self, "_rna", rna)
+
+    def __setattr__(self, key, value):
+        assert key in self._rna.properties, f"{self._rna.identifier} has no property {key}"
+
+
+def test_panels_draw_for_a_creature(empty, core):
+    from helpers import bake, build_scene, import_rig
+
+    _, collection = build_scene("flat")
+    obj = import_rig("huntsman")
+    obj.scuttle.environment = collection
+    bake(obj, (1, 20), goal="0.2,0,0")
+    obj.scuttle.legs[0].show_joints = True
+
+    class Context:
+        active_object = obj
+        scene = bpy.context.scene
+
+    for steering in ("GOAL", "PATH", "VELOCITY", "IDLE"):
+        obj.scuttle.steering = steering
+        calls = []
+        for name in ("main", "attributes", "legs", "environment", "bake"):
+            cls = getattr(bpy.types, f"SCUTTLE_PT_{name}")
+            if hasattr(cls, "poll"):
+                assert cls.poll(Context)
+            cls.draw(type("P", (), {"layout": _Layout(calls)})(), Context)
+        drawn = {c[1] for c in calls if c[0] == "prop"}
+        assert {"max_speed", "init_elev", "gait", "seed", "steering", "environment"} <= drawn
+        assert ("operator", "scuttle.bake") in calls
+        assert any(c == ("operator", "scuttle.use_take") for c in calls)
+    calls = []
+    bpy.types.SCUTTLE_MT_presets.draw(type("M", (), {"layout": _Layout(calls)})(), Context)
+    assert calls.count(("operator", "scuttle.apply_preset")) >= 4
+    obj.scuttle.legs.clear()
+    obj.scuttle.leg_count = 0
+    calls = []
+    bpy.types.SCUTTLE_PT_attributes.draw(type("P", (), {"layout": _Layout(calls)})(), Context)
+    assert ("operator", "scuttle.detect_legs") in calls
