@@ -85,6 +85,11 @@ test_fuzz() {
     done
 }
 
+test_python() {
+    echo "== extension tests (pytest, Debian's python)"
+    python3 -m pytest -q tests/python
+}
+
 test_blender() {
     echo "== Blender add-on tests (pytest inside blender -b)"
     blender -b --factory-startup --python-exit-code 1 -P tests/blender/run.py
@@ -110,6 +115,7 @@ case "$MODE" in
     build) ;;
     test)
         test_c
+        test_python
         test_sanitizers
         test_fuzz
         test_blender
