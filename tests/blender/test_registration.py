@@ -177,3 +177,33 @@ def test_panels_draw_for_a_creature(empty, core):
     calls = []
     bpy.types.SCUTTLE_PT_attributes.draw(type("P", (), {"layout": _Layout(calls)})(), Context)
     assert ("operator", "scuttle.detect_legs") in calls
+
+
+def test_zip_installs_into_another_blender(tmp_path):
+    """The packaged zip, installed into a fresh user folder of another Blender session, registers
+    and finds its bundled presets and rigs."""
+    import subprocess
+
+    from conftest import ADDON, clean_env
+
+    zip_path = str(tmp_path / "scuttle.zip")
+    packer = subprocess.run(["python3", f"{ADDON}/scuttle/io/package.py", zip_path],
+                            capture_output=True, text=True, env=clean_env(), timeout=120)
+    assert packer.returncode == 0, packer.stderr
+    env = clean_env()
+    env["BLENDER_USER_SCRIPTS"] = str(tmp_path / "scripts")
+    script = (
+        "import bpy, sys, addon_utils\n"
+        f"bpy.ops.preferences.addon_install(filepath={zip_path!r})\n"
+        "addon_utils.enable('scuttle', default_set=True)\n"
+        "from scuttle.io import presets\n"
+        "names = [p.name for p in presets.list_presets()]\n"
+        "src = {p.source for p in presets.list_presets()}\n"
+        "ok = hasattr(bpy.ops.scuttle, 'bake') and 'huntsman' in names and src == {'bundled'}\n"
+        "ok = ok and presets.find_rig('huntsman').endswith('huntsman.skeleton.xml')\n"
+        "ok = ok and bpy.ops.scuttle.import_skeleton(filepath=presets.find_rig('huntsman')) == {'FINISHED'}\n"
+        "sys.exit(0 if ok else 4)\n")
+    run = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code",
+                          "1", "--python-expr", script], capture_output=True, text=True,
+                         env=env, timeout=180, cwd=str(tmp_path))
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]

@@ -161,3 +161,18 @@ def test_import_applies_the_species_preset(empty, core):
     assert s.species == "tarantula" and s.leg_count == 8 and s.preset_name == "tarantula"
     assert s.detection == "naming"
     assert [l.bone for l in s.legs] == [f"{side}{n}_coxa" for side in "LR" for n in range(1, 5)]
+
+
+def test_import_sorts_bones_into_sets(empty, core):
+    from scuttle.blender import compat
+
+    obj = import_rig("huntsman")
+    if compat.has_bone_collections():
+        sets = {c.name: {b.name for b in c.bones} for c in obj.data.collections}
+    else:
+        sets = {}
+        for pose_bone in obj.pose.bones:
+            if pose_bone.bone_group is not None:
+                sets.setdefault(pose_bone.bone_group.name, set()).add(pose_bone.name)
+    assert "L1_femur" in sets["Legs"] and "R4_foot" in sets["Legs"]
+    assert sets["Body"] == {"cephalothorax", "abdomen"}

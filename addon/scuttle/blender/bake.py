@@ -190,6 +190,8 @@ def prepare(context: bpy.types.Context, armature: bpy.types.Object,
     if armature is None or armature.type != "ARMATURE":
         raise BakeError("select the creature's armature (the active object is "
                         + (f"'{armature.name}', a {armature.type.lower()})" if armature else "none)"))
+    if armature.mode == "EDIT":
+        raise BakeError(f"armature '{armature.name}' is in edit mode: leave it to bake")
     settings = armature.scuttle
     scene = context.scene
 

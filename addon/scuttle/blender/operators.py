@@ -108,6 +108,12 @@ class SCUTTLE_OT_import_skeleton(bpy.types.Operator, ImportHelper):
             attributes_to_settings(creature.data, obj.scuttle, keep_mapping=False)
             obj.scuttle.preset_name = species if preset_data else ""
             creature_mod.store_mapping(obj, creature)
+            from . import compat
+
+            leg_bones = {creature.names[b] for bones in creature.leg_bones for b in bones}
+            compat.assign_bone_set(obj, "Legs", sorted(leg_bones), "THEME04")
+            compat.assign_bone_set(obj, "Body", [n for n in creature.names
+                                                 if n not in leg_bones], "THEME09")
         if self.skin:
             if creature is not None:
                 frame = creature.model.body_frame()
