@@ -141,3 +141,16 @@ def test_report_layout(tmp_path):
                    "contact": [1.0, 1.0, 1.0]}
     assert back["frames"][1]["legs"][0]["state"] == "search"
     assert back["frames"][1]["anchored"] == 1
+
+
+def test_stairs_scene_ground_has_no_surface_inside_the_staircase():
+    scene = scenes.stairs_scene()
+    ground, steps = scene.meshes
+    lo, hi = steps.positions.min(axis=0), steps.positions.max(axis=0)
+    centres = ground.positions[ground.triangles].mean(axis=1)
+    under = ((centres[:, 0] > lo[0]) & (centres[:, 0] < hi[0]) & (centres[:, 1] > lo[1])
+             & (centres[:, 1] < hi[1]))
+    assert not under.any()
+    p = ground.positions[ground.triangles]
+    area = np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1).sum() / 2
+    assert area == pytest.approx(6.0 * 6.0 - (hi[0] - lo[0]) * (hi[1] - lo[1]))

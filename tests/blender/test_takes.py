@@ -105,3 +105,13 @@ def test_keys_are_written_in_bulk_with_linear_interpolation(walker):
         assert len(fc.keyframe_points) == FRAMES[1] - FRAMES[0] + 1
         assert fc.keyframe_points[0].interpolation == "LINEAR"
     assert {g.name for g in take.groups} == set(walker.data.bones.keys())
+
+
+def test_switching_takes_keeps_one_track_per_take(walker):
+    first = bake(walker, (1, 30), seed=1, goal="0.3,0,0")
+    second = bake(walker, (1, 30), seed=2, goal="0.3,0,0")
+    assert bpy.ops.scuttle.use_take(action=first.name, armature=walker.name) == {"FINISHED"}
+    assert walker.animation_data.action == first
+    bake(walker, (1, 30), seed=3, goal="0.3,0,0")
+    kept = [s.action for t in walker.animation_data.nla_tracks for s in t.strips]
+    assert sorted(a.name for a in kept) == sorted([first.name, second.name])

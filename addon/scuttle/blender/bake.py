@@ -466,7 +466,8 @@ def write_take(context: bpy.types.Context, prepared: Prepared, sim: Simulation) 
         {n: creature.names[b[0]] for n, b in zip(creature.leg_names, creature.leg_bones)},
         sort_keys=True)
 
-    if previous is not None:
+    kept = {s.action for t in anim.nla_tracks for s in t.strips}
+    if previous is not None and previous not in kept:
         compat.push_to_nla(armature, previous, previous.name, previous.frame_range[0])
     for pose_bone in armature.pose.bones:
         if pose_bone.name in rotations:

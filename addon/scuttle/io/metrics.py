@@ -48,14 +48,17 @@ class WalkQuality:
 
 def contact_mask(heights: np.ndarray, leg_lengths: np.ndarray,
                  tolerance_fraction: float = 0.01) -> tuple[np.ndarray, np.ndarray]:
-    """Which feet touch the surface: height within ``tolerance_fraction`` of the leg length above
-    the lowest height that foot reaches in the take (its resting offset, e.g. a foot pad radius).
+    """Which feet touch the surface: height within ``tolerance_fraction`` of the leg length of
+    the lowest height that foot reaches over the surface in the take (its resting offset, e.g. a
+    foot pad radius; zero when the foot ever goes below the surface).
 
     Returns (mask (F, L), offsets (L,)).
     """
     h = np.asarray(heights, dtype=np.float64)
     offsets = np.maximum(h.min(axis=0), 0.0)
-    return h <= offsets + tolerance_fraction * np.asarray(leg_lengths), offsets
+    tolerance = tolerance_fraction * np.asarray(leg_lengths)
+    # a foot pushed into the surface is not planted (and is caught as a depth failure)
+    return np.abs(h - offsets) <= tolerance, offsets
 
 
 def tangential_slide(feet: np.ndarray, normals: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, list[int]]:

@@ -122,6 +122,32 @@ def stairs_height(x: np.ndarray, y: np.ndarray, steps: int = STAIR_COUNT,
     return np.where(on, h, 0.0)
 
 
+def ground_around(name: str, lo: tuple[float, float], hi: tuple[float, float],
+                  hole_lo: tuple[float, float], hole_hi: tuple[float, float],
+                  cell: float = 0.5) -> MeshData:
+    """Ground at z = 0 over the rectangle lo..hi except the footprint hole_lo..hole_hi, where a
+    solid (the staircase) stands: no ground surface inside the solid."""
+    xs = sorted({lo[0], hi[0], hole_lo[0], hole_hi[0]})
+    ys = sorted({lo[1], hi[1], hole_lo[1], hole_hi[1]})
+    pieces = []
+    for xa, xb in zip(xs[:-1], xs[1:]):
+        for ya, yb in zip(ys[:-1], ys[1:]):
+            inside = (xa >= hole_lo[0] and xb <= hole_hi[0] and ya >= hole_lo[1]
+                      and yb <= hole_hi[1])
+            if inside or xb - xa <= 0 or yb - ya <= 0:
+                continue
+            nx = max(1, int(round((xb - xa) / cell)))
+            ny = max(1, int(round((yb - ya) / cell)))
+            pieces.append(grid(name, xb - xa, yb - ya, nx, ny,
+                               center=((xa + xb) / 2, (ya + yb) / 2, 0.0)))
+    positions, triangles, base = [], [], 0
+    for piece in pieces:
+        positions.append(piece.positions)
+        triangles.append(piece.triangles + base)
+        base += len(piece.positions)
+    return weld(MeshData(name, np.concatenate(positions), np.concatenate(triangles).astype(np.int32)))
+
+
 def flat_scene() -> SceneGeometry:
     """A 6 m x 6 m ground plane at z = 0; the creature walks 1.5 m along +X."""
     ground = grid("Ground", 6.0, 6.0, 12, 12)
@@ -132,7 +158,9 @@ def flat_scene() -> SceneGeometry:
 def stairs_scene() -> SceneGeometry:
     """Ground plus a 10-step staircase (riser 5 cm, tread 12 cm) starting 0.25 m ahead along +X."""
     x0 = 0.25
-    ground = grid("Ground", 6.0, 6.0, 12, 12, center=(0.5, 0.0, 0.0))
+    end = x0 + STAIR_COUNT * STAIR_TREAD + STAIR_TOP_LANDING
+    ground = ground_around("Ground", (-2.5, -3.0), (3.5, 3.0), (x0, -STAIR_WIDTH / 2),
+                           (end, STAIR_WIDTH / 2))
     steps = stairs("Stairs", x0=x0)
     top = STAIR_COUNT * STAIR_RISER
     goal_x = x0 + STAIR_COUNT * STAIR_TREAD + STAIR_TOP_LANDING * 0.4
