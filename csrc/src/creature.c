@@ -198,7 +198,9 @@ static int find_foothold(const sc_creature_env *env, sc_vec3 coxa, sc_vec3 landi
         length[count++] = (0.6 * k + 0.5) * reach;
     }
     /* then whatever the leg meets reaching toward it (a riser, a wall) */
+    int reach_ray = -1;
     if (distance > 1e-9) {
+        reach_ray = count;
         from[count] = coxa;
         dir[count] = v3_scale(toward, 1.0 / distance);
         length[count++] = 1.25 * distance;
@@ -219,11 +221,30 @@ static int find_foothold(const sc_creature_env *env, sc_vec3 coxa, sc_vec3 landi
         /* only surfaces that face the leg: never the far side of a thin wall */
         if (v3_dot(n, v3_sub(coxa, hit)) <= 0)
             continue;
-        if (v3_dist(hit, coxa) <= 0.95 * reach) {
-            *point = hit;
-            *normal = n;
-            return 1;
+        if (v3_dist(hit, coxa) > 0.95 * reach)
+            continue;
+        *point = hit;
+        *normal = n;
+        /* a wall met on the way: the rest of the step continues up it, away from the surface
+           the leg came from, as far as the leg reaches */
+        double rest = k == reach_ray ? distance - t : 0;
+        sc_vec3 climb = v3_norm(v3_reject(up, n));
+        for (int halve = 0; halve < 3 && v3_dot(n, up) < 0.7 && rest > 0.1 * reach &&
+                            v3_len(climb) > 0.5;
+             halve++, rest *= 0.5) {
+            sc_vec3 probe = v3_madd(v3_madd(hit, climb, rest), n, 0.25 * reach);
+            double s;
+            sc_vec3 m;
+            if (!sc_query_raycast(env->query, probe, v3_scale(n, -1), 0.5 * reach, &s, &m))
+                continue;
+            sc_vec3 high = v3_madd(probe, n, -s);
+            if (v3_dot(m, v3_sub(coxa, high)) > 0 && v3_dist(high, coxa) <= 0.95 * reach) {
+                *point = high;
+                *normal = m;
+                break;
+            }
         }
+        return 1;
     }
     return 0;
 }
@@ -334,7 +355,7 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     sc_vec3 out = v3_sub(landing, coxa);
     if (v3_len(out) > RESIST_SHARE * reach)
         landing = v3_madd(coxa, v3_norm(out), RESIST_SHARE * reach);
-    sc_vec3 hold, hold_normal;
+    sc_vec3 hold = landing, hold_normal = up;
     int found = find_foothold(env, coxa, landing, up, forward, reach, &hold, &hold_normal);
     sc_vec3 step = v3_reject(v3_sub(v3_madd(found ? hold : landing, up, c->foot_radius), origin), up);
     double rise = found ? v3_dot(v3_sub(v3_madd(hold, hold_normal, c->foot_radius), origin), up) : 0;
@@ -453,6 +474,7 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
 
     /* push: each stride pushes toward the requested velocity; with no stride the feet brake */
     sc_vec3 along = v3_reject(velocity, up);
+    sc_vec3 push_velocity = c->desired_velocity;
     /* the body keeps clear of the nearest surface (its underside whisker) */
     sc_vec3 near_point, near_normal;
     double clearance = CLEARANCE_SHARE * a->init_elev * c->scale;
@@ -464,6 +486,10 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         double closing = v3_dot(velocity, dir);
         if (closing < 0)
             force = v3_madd(force, dir, -c->mass * 2 * omega_e * closing);
+        /* and the legs never push it into that surface */
+        double into = v3_dot(push_velocity, dir);
+        if (into < 0)
+            push_velocity = v3_madd(push_velocity, dir, -into);
     }
     /* anchored legs hold the body within their reach: what IK could not close, and extension
        toward the end of the reach, pull it back */
@@ -489,7 +515,7 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
     int held = 0;
     for (int i = 0; i < n; i++)
         held |= c->legs[i].state == SC_LEG_STANCE && (c->legs[i].flags & SC_FLAG_STRETCHED);
-    sc_vec3 wanted = swinging && !held ? c->desired_velocity : v3(0, 0, 0);
+    sc_vec3 wanted = swinging && !held ? push_velocity : v3(0, 0, 0);
     force = v3_madd(force, v3_sub(wanted, along), c->mass / (PUSH_TAU * c->time_scale));
     sc_physics_add_force(env->physics, c->body, force);
 
@@ -533,7 +559,6 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
     sc_vec3 position;
     sc_quat rotation;
     sc_creature_body(c, env, &position, &rotation);
-    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
     int orient = 0;
     for (int i = 0; i < n; i++) {
         sc_leg_sim *sim = &c->legs[i];

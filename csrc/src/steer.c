@@ -7,7 +7,8 @@
 sc_vec3 sc_steer_desired_velocity(const sc_creature *c, sc_vec3 position, sc_quat rotation)
 {
     const sc_attributes *a = &c->model->attributes;
-    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    /* the plane of the surface under the feet: the up the anchored feet ask for */
+    sc_vec3 up = c->target_up;
     double max_speed = a->max_speed * c->scale / c->time_scale;
     sc_vec3 wanted = v3(0, 0, 0);
     if (c->steering.mode == SC_STEER_VELOCITY) {
