@@ -50,6 +50,8 @@ foreach(test_source ${SCUTTLE_TESTS})
                               ${CMAKE_SOURCE_DIR}/tests/c/scenes.c)
   target_include_directories(${test_name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/c)
   target_link_libraries(${test_name} PRIVATE scuttle)
+  target_compile_definitions(${test_name} PRIVATE
+                             SCUTTLE_BUILD_KEY="${CMAKE_C_COMPILER_ID}-${CMAKE_BUILD_TYPE}")
   add_test(NAME ${test_name} COMMAND ${test_name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(${test_name} PROPERTIES ENVIRONMENT "SCUTTLE_ROOT=${CMAKE_SOURCE_DIR}")
 endforeach()

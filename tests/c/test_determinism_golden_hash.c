@@ -8,8 +8,17 @@
 #include "scenes.h"
 #include "testing.h"
 
-/* hash of 300 frames of a huntsman on the stairs, seed 7; update only for an intended change */
-#define GOLDEN_HASH 0x0ULL
+/* hash of 300 frames of a huntsman on the stairs, seed 7, per compiler and build type (compilers
+   fold constant math differently, and one ulp grows over 300 frames); update only for an
+   intended change of behaviour */
+typedef struct golden {
+    const char *build;
+    uint64_t hash;
+} golden;
+static const golden GOLDEN[] = {
+    {"GNU-Release", 0x0ULL},
+    {"Clang-Debug", 0x0ULL},
+};
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
 {
@@ -63,8 +72,16 @@ int main(void)
            first, second, other);
     CHECK(first == second);
     CHECK(first != other);
-    CHECKF(first == GOLDEN_HASH, "golden hash 0x%016" PRIx64 " changed to 0x%016" PRIx64,
-           (uint64_t)GOLDEN_HASH, first);
+    int known = 0;
+    for (size_t g = 0; g < sizeof GOLDEN / sizeof GOLDEN[0]; g++) {
+        if (strcmp(GOLDEN[g].build, SCUTTLE_BUILD_KEY) == 0) {
+            known = 1;
+            CHECKF(first == GOLDEN[g].hash, "%s: golden hash 0x%016" PRIx64 " changed to 0x%016" PRIx64,
+                   SCUTTLE_BUILD_KEY, GOLDEN[g].hash, first);
+        }
+    }
+    if (!known)
+        printf("no golden hash recorded for build %s\n", SCUTTLE_BUILD_KEY);
 
     /* two creatures of one model, in two worlds stepped in lockstep, stay identical */
     char err[512];

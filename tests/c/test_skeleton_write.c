@@ -73,7 +73,7 @@ static void check_rigs(void)
 {
     const char *names[] = {"huntsman", "tarantula", "house_spider", "cockroach"};
     for (size_t r = 0; r < sizeof names / sizeof names[0]; r++) {
-        char rig[256], out[256], out2[256], err[512] = "";
+        char rig[256], out[600], out2[600], err[512] = "";
         snprintf(rig, sizeof rig, "rigs/%s.skeleton.xml", names[r]);
         snprintf(out, sizeof out, "%s", temp_path("a.skeleton.xml"));
         snprintf(out2, sizeof out2, "%s", temp_path("b.skeleton.xml"));
