@@ -515,10 +515,12 @@ def test_world_run_walks_toward_goal():
     assert ((out["leg_flags"] & ~sc.FLAG_STRETCHED) == 0).all()
     assert np.allclose(quat_norms(out["root_rotation"]), 1.0, atol=1e-6)
     assert np.allclose(quat_norms(out["bone_rotations"]), 1.0, atol=1e-6)
-    # the body moved toward the goal (2 s at the huntsman's MaxSpeed of 0.2 m/s is at most 0.4 m)
+    # the body moved toward the goal, at least half and at most all the way MaxSpeed allows
+    max_speed = sc.Attributes.load(str(HUNTSMAN_PRESET)).to_dict()["MaxSpeed"]
+    most = max_speed * frames / 60.0
     end = out["root_position"][-1]
     approach = np.linalg.norm(start[:2] - goal[:2]) - np.linalg.norm(end[:2] - goal[:2])
-    assert 0.2 < approach <= 0.4 + 1e-6
+    assert 0.5 * most < approach <= most + 1e-6
     # its legs took steps, and anchored feet stand on the ground plane
     assert (out["leg_states"] == sc.LEG_SWING).any()
     stance = out["leg_states"] == sc.LEG_STANCE
