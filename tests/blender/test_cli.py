@@ -2,11 +2,9 @@
 import/export commands."""
 
 import json
-import os
 
 import bpy
 import numpy as np
-import pytest
 
 from conftest import error_lines, rig_path, run_cli
 from helpers import build_scene, import_rig

@@ -4,7 +4,7 @@ transform, per-bone rotations, and quaternion sign continuity."""
 import bpy
 import numpy as np
 import pytest
-from mathutils import Matrix, Quaternion, Vector
+from mathutils import Quaternion
 
 from scuttle.blender import armature as arm, keyframes
 from scuttle.io import rig

@@ -2,8 +2,6 @@
 bake, presets and leg detection. Each validates its input before touching the file, reports
 errors with ``self.report`` and supports undo. Heavy modules are imported inside ``execute``."""
 
-from __future__ import annotations
-
 import os
 
 import bpy

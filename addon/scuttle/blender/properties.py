@@ -2,8 +2,6 @@
 (global and per leg, with per-joint limits), its leg mapping, and the bake's environment, steering,
 frame range and seed."""
 
-from __future__ import annotations
-
 import json
 import math
 
