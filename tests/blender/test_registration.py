@@ -85,9 +85,13 @@ def test_blender_finds_the_installed_addon():
 
     from conftest import clean_env
 
+    # registered, with the heavy modules (the extension, numpy users) not imported yet
     check = ("import bpy, sys; "
+             "heavy = [m for m in ('scuttle._scuttle', 'scuttle.blender.bake', "
+             "'scuttle.blender.keyframes', 'scuttle.io.scenes') if m in sys.modules]; "
+             "print('heavy modules at registration:', heavy); "
              "sys.exit(0 if hasattr(bpy.types.Object, 'scuttle') and "
-             "hasattr(bpy.ops.scuttle, 'bake') else 3)")
+             "hasattr(bpy.ops.scuttle, 'bake') and not heavy else 3)")
     run = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "--addons", "scuttle",
                           "--python-exit-code", "1", "--python-expr", check],
                          capture_output=True, text=True, env=clean_env(), timeout=120)
