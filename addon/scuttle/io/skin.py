@@ -171,6 +171,9 @@ def build_skin(names: list[str], parents: list[int], world_positions: np.ndarray
         if _ABDOMEN.search(name) and not children[bone] and parents[bone] >= 0:
             # a leaf abdomen has no tip to measure: make it a little longer than the prosoma
             length = max(length, 1.1 * float(np.linalg.norm(wp[bone] - wp[parents[bone]])))
+        elif _HEAD.search(name) and not _ABDOMEN.search(name) and not children[bone]:
+            # a leaf head (an insect's) is about a seventh of a mean leg long
+            length = max(length, 0.15 * mean_leg)
         is_body_part = (_ABDOMEN.search(name) or _HEAD.search(name) or _BODY.search(name)
                         or parents[bone] < 0 or parents[bone] in carriers and not children[bone])
         if is_body_part and not re.search(r"chel|palp|fang|anten|spinn|pedicel|neck|tip|end",
