@@ -93,3 +93,27 @@ def test_unknown_command_is_one_line():
     assert result.returncode != 0
     lines = error_lines(result)
     assert len(lines) == 1 and "invalid choice: 'dance'" in lines[0]
+
+
+def test_bake_along_a_curve_from_the_command_line(empty, tmp_path):
+    _, collection = build_scene("flat")
+    import_rig("huntsman")
+    data = bpy.data.curves.new("Lane", "CURVE")
+    data.dimensions = "3D"
+    spline = data.splines.new("POLY")
+    spline.points.add(1)
+    spline.points[0].co = (0.0, 0.0, 0.0, 1.0)
+    spline.points[1].co = (0.0, 0.3, 0.0, 1.0)
+    bpy.context.scene.collection.objects.link(bpy.data.objects.new("Lane", data))
+    path = str(tmp_path / "lane.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path, check_existing=False)
+    out = str(tmp_path / "lane_out.blend")
+    result = run_cli("bake", "--armature", "huntsman", "--path", "Lane", "--frames", "1-120",
+                     "--out", out, blend=path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    bpy.ops.wm.open_mainfile(filepath=out)
+    take = bpy.data.objects["huntsman"].animation_data.action
+    assert json.loads(take["scuttle_steering"])["path"] == "Lane"
+    bad = run_cli("bake", "--armature", "huntsman", "--path", "Ground", "--frames", "1-10",
+                  "--out", out + "2.blend", blend=path)
+    assert bad.returncode != 0 and "is not a curve object" in error_lines(bad)[0]
