@@ -156,14 +156,16 @@ def flat_scene() -> SceneGeometry:
 
 
 def stairs_scene() -> SceneGeometry:
-    """Ground plus a 10-step staircase (riser 5 cm, tread 12 cm) starting 0.25 m ahead along +X."""
+    """Ground plus a 10-step staircase (riser 5 cm, tread 12 cm) starting 0.25 m ahead along +X;
+    the goal is on the top landing, 1.5 m ahead of the start."""
     x0 = 0.25
     end = x0 + STAIR_COUNT * STAIR_TREAD + STAIR_TOP_LANDING
     ground = ground_around("Ground", (-2.5, -3.0), (3.5, 3.0), (x0, -STAIR_WIDTH / 2),
                            (end, STAIR_WIDTH / 2))
     steps = stairs("Stairs", x0=x0)
     top = STAIR_COUNT * STAIR_RISER
-    goal_x = x0 + STAIR_COUNT * STAIR_TREAD + STAIR_TOP_LANDING * 0.4
+    # 1.5 m ahead, as in the core's scenario test: on the top landing, past the last riser
+    goal_x = 1.5
     return SceneGeometry("stairs", [ground, steps], start=(0.0, 0.0, 0.0), heading=0.0,
                          goal=(goal_x, 0.0, top),
                          description=f"{STAIR_COUNT} steps, riser {STAIR_RISER * 100:.0f} cm, "
