@@ -181,11 +181,49 @@ static int neighbour_swinging(const sc_creature *c, int leg)
     return c->legs[(1 - side) * per_side + rank].state != SC_LEG_STANCE;
 }
 
+/* the world transform of the body bone leg hangs from, for a body at position and rotation */
+static void leg_parent(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation,
+                       sc_vec3 *parent_pos, sc_quat *parent_rot)
+{
+    const sc_model *m = c->model;
+    sc_quat root_rotation = quat_mul(rotation, m->root_in_body);
+    sc_quat root_inverse = quat_conj(m->rest_world_rot[m->root]);
+    /* the coxa's parent: a body bone, rigid relative to the root */
+    int parent = m->legs[leg].parent_bone;
+    sc_vec3 rel = quat_rotate(root_inverse, v3_sub(m->rest_world_pos[parent], m->rest_world_pos[m->root]));
+    *parent_pos = v3_add(position, quat_rotate(root_rotation, v3_scale(rel, c->scale)));
+    *parent_rot = quat_mul(root_rotation, quat_mul(root_inverse, m->rest_world_rot[parent]));
+}
+
+/* whether leg, with the body at position and rotation, can put its foot on point within its
+   joint limits and with its knees above the surface there */
+static int leg_reaches(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation,
+                       sc_vec3 point, sc_vec3 normal)
+{
+    sc_vec3 parent_pos;
+    sc_quat parent_rot;
+    leg_parent(c, leg, position, rotation, &parent_pos, &parent_rot);
+    sc_ik_def def = sc_default_ik_def();
+    def.use_floor = 1;
+    def.floor_point = point;
+    def.floor_normal = normal;
+    double angles[SC_MAX_LEG_JOINTS];
+    memcpy(angles, c->legs[leg].angles, sizeof angles);
+    sc_ik_result result;
+    sc_ik_solve_leg(c->model, leg, &parent_pos, &parent_rot, c->scale, &point, &def, angles, &result);
+    return result.error <= UNREACHABLE_SHARE * c->model->legs[leg].info.length * c->scale;
+}
+
 /* a foothold near landing: the first surface along the leg's reach toward it, below it, or
    around an edge beyond it; 1 when one is found within reach of the coxa */
-static int find_foothold(const sc_creature_env *env, sc_vec3 coxa, sc_vec3 landing, sc_vec3 up,
-                         sc_vec3 forward, double reach, sc_vec3 *point, sc_vec3 *normal)
+static int find_foothold(const sc_creature *c, const sc_creature_env *env, int leg,
+                         sc_vec3 position, sc_quat rotation, sc_vec3 landing, sc_vec3 *point,
+                         sc_vec3 *normal)
 {
+    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    sc_vec3 forward = quat_rotate(rotation, v3(1, 0, 0));
+    sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(c->model->legs[leg].coxa_body, c->scale)));
+    double reach = c->model->legs[leg].reach * c->scale;
     sc_vec3 from[6], dir[6];
     double length[6];
     int count = 0;
@@ -221,7 +259,7 @@ static int find_foothold(const sc_creature_env *env, sc_vec3 coxa, sc_vec3 landi
         /* only surfaces that face the leg: never the far side of a thin wall */
         if (v3_dot(n, v3_sub(coxa, hit)) <= 0)
             continue;
-        if (v3_dist(hit, coxa) > 0.95 * reach)
+        if (v3_dist(hit, coxa) > 0.95 * reach || !leg_reaches(c, leg, position, rotation, hit, n))
             continue;
         *point = hit;
         *normal = n;
@@ -238,7 +276,8 @@ static int find_foothold(const sc_creature_env *env, sc_vec3 coxa, sc_vec3 landi
             if (!sc_query_raycast(env->query, probe, v3_scale(n, -1), 0.5 * reach, &s, &m))
                 continue;
             sc_vec3 high = v3_madd(probe, n, -s);
-            if (v3_dot(m, v3_sub(coxa, high)) > 0 && v3_dist(high, coxa) <= 0.95 * reach) {
+            if (v3_dot(m, v3_sub(coxa, high)) > 0 && v3_dist(high, coxa) <= 0.95 * reach &&
+                leg_reaches(c, leg, position, rotation, high, m)) {
                 *point = high;
                 *normal = m;
                 break;
@@ -356,7 +395,7 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     if (v3_len(out) > RESIST_SHARE * reach)
         landing = v3_madd(coxa, v3_norm(out), RESIST_SHARE * reach);
     sc_vec3 hold = landing, hold_normal = up;
-    int found = find_foothold(env, coxa, landing, up, forward, reach, &hold, &hold_normal);
+    int found = find_foothold(c, env, leg, body_then, rotation, landing, &hold, &hold_normal);
     sc_vec3 step = v3_reject(v3_sub(v3_madd(found ? hold : landing, up, c->foot_radius), origin), up);
     double rise = found ? v3_dot(v3_sub(v3_madd(hold, hold_normal, c->foot_radius), origin), up) : 0;
     int even = !found || (v3_dot(hold_normal, up) > 0.94 && fabs(rise) < 0.5 * height);
@@ -475,11 +514,16 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
     /* push: each stride pushes toward the requested velocity; with no stride the feet brake */
     sc_vec3 along = v3_reject(velocity, up);
     sc_vec3 push_velocity = c->desired_velocity;
-    /* the body keeps clear of the nearest surface (its underside whisker) */
-    sc_vec3 near_point, near_normal;
+    /* the body keeps clear of the nearest surface: whiskers at its front, middle and back */
     double clearance = CLEARANCE_SHARE * a->init_elev * c->scale;
-    if (sc_query_nearest(env->query, position, clearance, &near_point, &near_normal)) {
-        sc_vec3 away = v3_sub(position, near_point);
+    double front = m->hull[7].x * c->scale, back = m->hull[0].x * c->scale;
+    for (int k = 0; k < 3; k++) {
+        sc_vec3 whisker = v3_madd(position, quat_rotate(rotation, v3(1, 0, 0)),
+                                  front + (back - front) * k / 2.0);
+        sc_vec3 near_point, near_normal;
+        if (!sc_query_nearest(env->query, whisker, clearance, &near_point, &near_normal))
+            continue;
+        sc_vec3 away = v3_sub(whisker, near_point);
         double gap = v3_len(away);
         sc_vec3 dir = gap > 1e-12 ? v3_scale(away, 1.0 / gap) : near_normal;
         force = v3_madd(force, dir, c->mass * omega_e * omega_e * (clearance - gap));
@@ -649,17 +693,12 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
     sc_quat rotation;
     sc_creature_body(c, env, &position, &rotation);
     sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
-    sc_quat root_rotation = quat_mul(rotation, m->root_in_body);
-    sc_quat root_inverse = quat_conj(m->rest_world_rot[m->root]);
     sc_ik_def def = sc_default_ik_def();
     for (int i = 0; i < m->leg_count; i++) {
         const sc_model_leg *leg = &m->legs[i];
-        /* the coxa's parent: a body bone, rigid relative to the root */
-        int parent = leg->parent_bone;
-        sc_vec3 rel = quat_rotate(root_inverse, v3_sub(m->rest_world_pos[parent], m->rest_world_pos[m->root]));
-        sc_quat rel_rot = quat_mul(root_inverse, m->rest_world_rot[parent]);
-        sc_vec3 parent_pos = v3_add(position, quat_rotate(root_rotation, v3_scale(rel, c->scale)));
-        sc_quat parent_rot = quat_mul(root_rotation, rel_rot);
+        sc_vec3 parent_pos;
+        sc_quat parent_rot;
+        leg_parent(c, i, position, rotation, &parent_pos, &parent_rot);
         sc_vec3 target = foot_of(c, env, i, up);
         /* a swinging foot is only asked for what the leg can reach */
         if (c->legs[i].state != SC_LEG_STANCE) {
