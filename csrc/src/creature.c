@@ -491,6 +491,16 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         }
         double next = (sim->elapsed + dt) / sim->duration;
         sc_vec3 goal = path_point(sim, next, up);
+        /* the node slides along a surface its path would enter, never through it */
+        sc_vec3 move = v3_sub(goal, sim->previous);
+        double distance = v3_len(move), t;
+        sc_vec3 n;
+        if (distance > 1e-12) {
+            sc_vec3 dir = v3_scale(move, 1.0 / distance);
+            if (sc_query_raycast(env->query, sim->previous, dir, distance + c->foot_radius, &t, &n) &&
+                v3_dot(dir, n) < 0)
+                goal = v3_madd(goal, n, -(distance + c->foot_radius - t) * v3_dot(dir, n));
+        }
         sc_physics_set_velocity(env->physics, sim->body, v3_scale(v3_sub(goal, sim->previous), 1.0 / dt));
     }
 
