@@ -17,8 +17,8 @@
 #define HOLD_SHARE 0.93
 /* a swing lasts at least this share of its path before it may anchor */
 #define MIN_SWING_PHASE 0.3
-/* the body origin keeps this share of initElev from any surface */
-#define CLEARANCE_SHARE 0.7
+/* the body's whiskers feel surfaces this far, as a share of initElev */
+#define WHISKER_SHARE 1.5
 /* ... and resist extension past this share of their reach */
 #define RESIST_SHARE 0.85
 /* push regulator: time constant (s at scale 1) of the velocity tracking */
@@ -504,47 +504,51 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         sc_physics_set_velocity(env->physics, sim->body, v3_scale(v3_sub(goal, sim->previous), 1.0 / dt));
     }
 
-    /* elevation regulator: hold the body initElev over the plane of its anchored feet */
+    /* elevation regulator: the body holds initElev from the surface under it, felt by whiskers
+       at its front, middle and back; the legs never push it into that surface */
     int anchored = anchored_count(c);
-    sc_vec3 support = v3(0, 0, 0);
-    for (int i = 0; i < n; i++)
-        support = v3_add(support, c->legs[i].contact);
-    support = v3_scale(support, 1.0 / n);
-    double height = v3_dot(v3_sub(position, support), c->target_up);
     double omega_e = 2 * SC_PI * ELEVATION_HZ / c->time_scale;
     double target = a->init_elev * c->scale;
-    double climb = v3_dot(velocity, c->target_up);
-    double lift = c->mass * (omega_e * omega_e * (target - height) -
-                             2 * ELEVATION_ZETA * omega_e * climb);
-    sc_vec3 force = v3_scale(c->target_up, lift);
+    sc_vec3 push_velocity = c->desired_velocity;
+    sc_vec3 force = v3(0, 0, 0);
+    double front = m->hull[7].x * c->scale, back = m->hull[0].x * c->scale;
+    int felt = 0;
+    for (int k = 0; k < 3; k++) {
+        sc_vec3 whisker = v3_madd(position, quat_rotate(rotation, v3(1, 0, 0)),
+                                  front + (back - front) * k / 2.0);
+        sc_vec3 near_point, near_normal;
+        if (!sc_query_nearest(env->query, whisker, WHISKER_SHARE * target, &near_point, &near_normal))
+            continue;
+        sc_vec3 away = v3_sub(whisker, near_point);
+        double gap = v3_len(away);
+        sc_vec3 dir = gap > 1e-12 ? v3_scale(away, 1.0 / gap) : near_normal;
+        double lift = omega_e * omega_e * (target - gap) -
+                      2 * ELEVATION_ZETA * omega_e * v3_dot(velocity, dir);
+        force = v3_madd(force, dir, c->mass * lift);
+        felt++;
+        double into = v3_dot(push_velocity, dir);
+        if (into < 0)
+            push_velocity = v3_madd(push_velocity, dir, -into);
+    }
+    if (felt) {
+        force = v3_scale(force, 1.0 / felt);
+    } else {
+        /* nothing under the body: hold it initElev over the plane of its feet */
+        sc_vec3 support = v3(0, 0, 0);
+        for (int i = 0; i < n; i++)
+            support = v3_add(support, c->legs[i].contact);
+        support = v3_scale(support, 1.0 / n);
+        double height = v3_dot(v3_sub(position, support), c->target_up);
+        double climb = v3_dot(velocity, c->target_up);
+        force = v3_scale(c->target_up, c->mass * (omega_e * omega_e * (target - height) -
+                                                  2 * ELEVATION_ZETA * omega_e * climb));
+    }
     /* the legs carry the body's weight while enough feet are anchored */
     double carried = anchored >= 3 ? 1.0 : anchored / 3.0;
     force = v3_madd(force, env->gravity, -c->mass * carried);
 
     /* push: each stride pushes toward the requested velocity; with no stride the feet brake */
     sc_vec3 along = v3_reject(velocity, up);
-    sc_vec3 push_velocity = c->desired_velocity;
-    /* the body keeps clear of the nearest surface: whiskers at its front, middle and back */
-    double clearance = CLEARANCE_SHARE * a->init_elev * c->scale;
-    double front = m->hull[7].x * c->scale, back = m->hull[0].x * c->scale;
-    for (int k = 0; k < 3; k++) {
-        sc_vec3 whisker = v3_madd(position, quat_rotate(rotation, v3(1, 0, 0)),
-                                  front + (back - front) * k / 2.0);
-        sc_vec3 near_point, near_normal;
-        if (!sc_query_nearest(env->query, whisker, clearance, &near_point, &near_normal))
-            continue;
-        sc_vec3 away = v3_sub(whisker, near_point);
-        double gap = v3_len(away);
-        sc_vec3 dir = gap > 1e-12 ? v3_scale(away, 1.0 / gap) : near_normal;
-        force = v3_madd(force, dir, c->mass * omega_e * omega_e * (clearance - gap));
-        double closing = v3_dot(velocity, dir);
-        if (closing < 0)
-            force = v3_madd(force, dir, -c->mass * 2 * omega_e * closing);
-        /* and the legs never push it into that surface */
-        double into = v3_dot(push_velocity, dir);
-        if (into < 0)
-            push_velocity = v3_madd(push_velocity, dir, -into);
-    }
     /* anchored legs hold the body within their reach: what IK could not close, and extension
        toward the end of the reach, pull it back */
     double omega_t = 2 * SC_PI * TETHER_HZ / c->time_scale;
