@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "scuttle/attributes.h"
 #include "scuttle/skeleton.h"
@@ -153,4 +154,43 @@ uint64_t test_hash(uint64_t hash, const void *data, size_t size)
         hash *= 0x100000001b3ULL;
     }
     return hash;
+}
+
+double test_quat_distance(sc_quat a, sc_quat b)
+{
+    double d1 = fabs(a.w - b.w) + fabs(a.x - b.x) + fabs(a.y - b.y) + fabs(a.z - b.z);
+    double d2 = fabs(a.w + b.w) + fabs(a.x + b.x) + fabs(a.y + b.y) + fabs(a.z + b.z);
+    return d1 < d2 ? d1 : d2;
+}
+
+double test_vec_distance(sc_vec3 a, sc_vec3 b)
+{
+    return fabs(a.x - b.x) + fabs(a.y - b.y) + fabs(a.z - b.z);
+}
+
+/* every bone of a is in b with the same parent (by name), transform within tol */
+void test_check_same_skeleton(const sc_skeleton *a, const sc_skeleton *b, double tol,
+                              const char *what)
+{
+    CHECKF(a->bone_count == b->bone_count, "%s: %d vs %d bones", what, a->bone_count,
+           b->bone_count);
+    for (int i = 0; i < a->bone_count; i++) {
+        const sc_bone *x = &a->bones[i];
+        int j = sc_skeleton_find(b, x->name);
+        CHECKF(j >= 0, "%s: bone %s lost", what, x->name);
+        if (j < 0)
+            continue;
+        const sc_bone *y = &b->bones[j];
+        if (x->parent < 0)
+            CHECKF(y->parent < 0, "%s: %s should be a root", what, x->name);
+        else
+            CHECKF(y->parent >= 0 &&
+                       strcmp(b->bones[y->parent].name, a->bones[x->parent].name) == 0,
+                   "%s: %s parent changed", what, x->name);
+        CHECKF(test_vec_distance(x->position, y->position) < tol, "%s: %s position moved by %g",
+               what, x->name, test_vec_distance(x->position, y->position));
+        CHECKF(test_quat_distance(x->rotation, y->rotation) < tol, "%s: %s rotation changed by %g",
+               what, x->name, test_quat_distance(x->rotation, y->rotation));
+        CHECKF(test_vec_distance(x->scale, y->scale) < tol, "%s: %s scale changed", what, x->name);
+    }
 }

@@ -3,6 +3,7 @@
 #define SCUTTLE_TEST_SCENES_H
 
 #include "scuttle/model.h"
+#include "scuttle/skeleton.h"
 #include "scuttle/world.h"
 
 /** Staircase used by the scenario tests: riser 5 cm, tread 12 cm, first riser at x = 0.3 m. */
@@ -37,7 +38,8 @@ double test_stairs_height(double x);
 /** Depth of (x, z) below the staircase surface (0 when above or on it). */
 double test_stairs_depth(double x, double z);
 
-/** Loads rigs/NAME.skeleton.xml and presets/NAME.json into a model; prints and returns NULL on error. */
+/** Loads rigs/NAME.skeleton.xml and presets/NAME.json into a model; prints and returns NULL on
+ * error. */
 sc_model *test_load_model(const char *name);
 
 /** Creates a committed world holding mesh. */
@@ -45,5 +47,15 @@ sc_world *test_world(const test_mesh *mesh, int substeps);
 
 /** 64-bit FNV-1a over bytes, continuing from hash. */
 uint64_t test_hash(uint64_t hash, const void *data, size_t size);
+
+/** Sum of the absolute component differences of two quaternions, up to their sign. */
+double test_quat_distance(sc_quat a, sc_quat b);
+
+/** Sum of the absolute coordinate differences of two vectors. */
+double test_vec_distance(sc_vec3 a, sc_vec3 b);
+
+/** Checks that every bone of a is in b with the same parent (by name) and transform within tol. */
+void test_check_same_skeleton(const sc_skeleton *a, const sc_skeleton *b, double tol,
+                              const char *what);
 
 #endif

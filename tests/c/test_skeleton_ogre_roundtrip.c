@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "scenes.h"
 #include "scuttle/skeleton.h"
 #include "testing.h"
 
@@ -18,19 +19,6 @@
 
 static char dir[] = "/tmp/scuttle_ogre_XXXXXX";
 
-static double quat_distance(sc_quat a, sc_quat b)
-{
-    double d1 = fabs(a.w - b.w) + fabs(a.x - b.x) + fabs(a.y - b.y) + fabs(a.z - b.z);
-    double d2 = fabs(a.w + b.w) + fabs(a.x + b.x) + fabs(a.y + b.y) + fabs(a.z + b.z);
-    return d1 < d2 ? d1 : d2;
-}
-
-static double vec_distance(sc_vec3 a, sc_vec3 b)
-{
-    return fabs(a.x - b.x) + fabs(a.y - b.y) + fabs(a.z - b.z);
-}
-
-/* runs the converter inside the temp dir (it writes a log); 1 when it succeeded */
 static int convert(const char *from, const char *to)
 {
     char command[1024];
@@ -73,30 +61,8 @@ static void round_trip(const sc_skeleton *s, const char *label)
         st = sc_skeleton_load_xml(back_path, NULL, &b, err, sizeof err);
         CHECKF(st == SC_OK, "%s: reading OGRE's XML: %s", label, err);
     }
-    if (b) {
-        CHECKF(b->bone_count == s->bone_count, "%s: %d bones came back, not %d", label,
-               b->bone_count, s->bone_count);
-        for (int i = 0; i < s->bone_count; i++) {
-            const sc_bone *x = &s->bones[i];
-            int j = sc_skeleton_find(b, x->name);
-            CHECKF(j >= 0, "%s: bone \"%s\" lost", label, x->name);
-            if (j < 0)
-                continue;
-            const sc_bone *y = &b->bones[j];
-            if (x->parent < 0)
-                CHECKF(y->parent < 0, "%s: %s should be a root", label, x->name);
-            else
-                CHECKF(y->parent >= 0 &&
-                           strcmp(b->bones[y->parent].name, s->bones[x->parent].name) == 0,
-                       "%s: %s lost its parent", label, x->name);
-            CHECKF(vec_distance(x->position, y->position) < TOLERANCE, "%s: %s moved by %g", label,
-                   x->name, vec_distance(x->position, y->position));
-            CHECKF(quat_distance(x->rotation, y->rotation) < TOLERANCE, "%s: %s turned by %g",
-                   label, x->name, quat_distance(x->rotation, y->rotation));
-            CHECKF(vec_distance(x->scale, y->scale) < TOLERANCE, "%s: %s scale changed", label,
-                   x->name);
-        }
-    }
+    if (b)
+        test_check_same_skeleton(s, b, TOLERANCE, label);
     sc_skeleton_free(b);
     remove_in_dir("x.skeleton.xml");
     remove_in_dir("x.skeleton");

@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "scenes.h"
 #include "scuttle/skeleton.h"
 #include "testing.h"
 
@@ -19,44 +20,6 @@ static const char *temp_path(const char *name)
 }
 
 /* q and -q are the same rotation */
-static double quat_distance(sc_quat a, sc_quat b)
-{
-    double d1 = fabs(a.w - b.w) + fabs(a.x - b.x) + fabs(a.y - b.y) + fabs(a.z - b.z);
-    double d2 = fabs(a.w + b.w) + fabs(a.x + b.x) + fabs(a.y + b.y) + fabs(a.z + b.z);
-    return d1 < d2 ? d1 : d2;
-}
-
-static double vec_distance(sc_vec3 a, sc_vec3 b)
-{
-    return fabs(a.x - b.x) + fabs(a.y - b.y) + fabs(a.z - b.z);
-}
-
-/* every bone of a is in b with the same parent (by name), transform within tol */
-static void check_same(const sc_skeleton *a, const sc_skeleton *b, double tol, const char *what)
-{
-    CHECKF(a->bone_count == b->bone_count, "%s: %d vs %d bones", what, a->bone_count,
-           b->bone_count);
-    for (int i = 0; i < a->bone_count; i++) {
-        const sc_bone *x = &a->bones[i];
-        int j = sc_skeleton_find(b, x->name);
-        CHECKF(j >= 0, "%s: bone %s lost", what, x->name);
-        if (j < 0)
-            continue;
-        const sc_bone *y = &b->bones[j];
-        if (x->parent < 0)
-            CHECKF(y->parent < 0, "%s: %s should be a root", what, x->name);
-        else
-            CHECKF(y->parent >= 0 &&
-                       strcmp(b->bones[y->parent].name, a->bones[x->parent].name) == 0,
-                   "%s: %s parent changed", what, x->name);
-        CHECKF(vec_distance(x->position, y->position) < tol, "%s: %s position moved by %g", what,
-               x->name, vec_distance(x->position, y->position));
-        CHECKF(quat_distance(x->rotation, y->rotation) < tol, "%s: %s rotation changed by %g", what,
-               x->name, quat_distance(x->rotation, y->rotation));
-        CHECKF(vec_distance(x->scale, y->scale) < tol, "%s: %s scale changed", what, x->name);
-    }
-}
-
 static char *read_all(const char *path, size_t *len)
 {
     FILE *f = fopen(path, "rb");
@@ -87,7 +50,7 @@ static void check_rigs(void)
         st = sc_skeleton_load_xml(out, NULL, &b, err, sizeof err);
         CHECKF(st == SC_OK, "%s", err);
         if (b) {
-            check_same(a, b, 1e-9, rig);
+            test_check_same_skeleton(a, b, 1e-9, rig);
             /* the rigs' ids are 0..n-1 in file order, so ids and order survive */
             for (int i = 0; i < a->bone_count && i < b->bone_count; i++)
                 CHECK(a->bones[i].id == b->bones[i].id &&
@@ -106,7 +69,7 @@ static void check_rigs(void)
         CHECK(sc_skeleton_save_xml(a, out, &zup, err, sizeof err) == SC_OK);
         CHECK(sc_skeleton_load_xml(out, &zup, &c, err, sizeof err) == SC_OK);
         if (c)
-            check_same(a, c, 1e-9, "Z up, X forward");
+            test_check_same_skeleton(a, c, 1e-9, "Z up, X forward");
         sc_skeleton_free(c);
         c = NULL;
         /* ...and differs when read with the default convention */
@@ -114,7 +77,7 @@ static void check_rigs(void)
         if (c) {
             int moved = 0;
             for (int i = 0; i < a->bone_count; i++)
-                moved += vec_distance(a->bones[i].position, c->bones[i].position) > 1e-6;
+                moved += test_vec_distance(a->bones[i].position, c->bones[i].position) > 1e-6;
             CHECK(moved > 0);
         }
         sc_skeleton_free(a);
@@ -165,7 +128,7 @@ static void check_from_arrays(void)
     st = sc_skeleton_load_xml(path, NULL, &back, err, sizeof err);
     CHECKF(st == SC_OK, "%s", err);
     if (back) {
-        check_same(s, back, 1e-9, "from_arrays");
+        test_check_same_skeleton(s, back, 1e-9, "from_arrays");
         /* special characters in names are escaped and come back */
         CHECK(sc_skeleton_find(back, "a&b<\"c'>") == 4);
         CHECK(back->bones[2].scale.y == 2 && back->bones[2].scale.z == 3);
@@ -275,7 +238,7 @@ static void check_ids(void)
     CHECK(sc_skeleton_save_xml(s, path, NULL, err, sizeof err) == SC_OK);
     CHECK(sc_skeleton_load_xml(path, NULL, &back, err, sizeof err) == SC_OK);
     if (back) {
-        check_same(s, back, 1e-9, "renumbered");
+        test_check_same_skeleton(s, back, 1e-9, "renumbered");
         /* file order kept, ids now 0..n-1 */
         for (int i = 0; i < 3; i++)
             CHECK(back->bones[i].id == i && strcmp(back->bones[i].name, s->bones[i].name) == 0);
@@ -290,7 +253,7 @@ static void check_ids(void)
     CHECK(sc_skeleton_save_xml(s, path, NULL, err, sizeof err) == SC_OK);
     CHECK(sc_skeleton_load_xml(path, NULL, &back, err, sizeof err) == SC_OK);
     if (back) {
-        check_same(s, back, 1e-9, "permuted");
+        test_check_same_skeleton(s, back, 1e-9, "permuted");
         CHECK(strcmp(back->bones[0].name, "b") == 0 && back->bones[0].id == 0);
         CHECK(strcmp(back->bones[1].name, "c") == 0 && back->bones[1].id == 1);
         CHECK(strcmp(back->bones[2].name, "a") == 0 && back->bones[2].id == 2);
