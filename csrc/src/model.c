@@ -1,4 +1,5 @@
-/* Model compilation: skeleton + attributes -> legs, body frame, joint axes and limits (paper §4). */
+/* Model compilation: skeleton + attributes -> legs, body frame, joint axes and limits (paper §4).
+ */
 #include <ctype.h>
 #include <math.h>
 #include <stdio.h>
@@ -70,14 +71,16 @@ static sc_status compute_rest_world(sc_model *m, char *err, size_t err_len)
             m->root = i;
         } else if (s->bones[i].parent >= n) {
             free(done);
-            return sc_fail(SC_ERR_INVALID, err, err_len, "bone \"%s\": parent index %d out of range",
-                           s->bones[i].name, s->bones[i].parent);
+            return sc_fail(SC_ERR_INVALID, err, err_len,
+                           "bone \"%s\": parent index %d out of range", s->bones[i].name,
+                           s->bones[i].parent);
         }
     }
     if (roots != 1) {
         free(done);
         return sc_fail(SC_ERR_INVALID, err, err_len,
-                       "skeleton has %d root bones; a creature needs exactly one (the body)", roots);
+                       "skeleton has %d root bones; a creature needs exactly one (the body)",
+                       roots);
     }
     /* repeated passes place every bone whose parent is placed; n passes at most */
     int placed = 0;
@@ -93,8 +96,8 @@ static sc_status compute_rest_world(sc_model *m, char *err, size_t err_len)
                 m->rest_world_pos[i] = s->bones[i].position;
                 m->rest_world_rot[i] = local_rot;
             } else {
-                m->rest_world_pos[i] = v3_add(m->rest_world_pos[p],
-                                              quat_rotate(m->rest_world_rot[p], s->bones[i].position));
+                m->rest_world_pos[i] = v3_add(
+                    m->rest_world_pos[p], quat_rotate(m->rest_world_rot[p], s->bones[i].position));
                 m->rest_world_rot[i] = quat_normalize(quat_mul(m->rest_world_rot[p], local_rot));
             }
             done[i] = 1;
@@ -279,8 +282,8 @@ static int fit_normal(const sc_vec3 *points, int count, sc_vec3 *normal)
 }
 
 /* forward from the rig: a head bone points forward, an abdomen bone backward */
-static int detect_forward(const sc_model *m, const leg_candidate *legs, int leg_count,
-                          sc_vec3 up, sc_vec3 *forward)
+static int detect_forward(const sc_model *m, const leg_candidate *legs, int leg_count, sc_vec3 up,
+                          sc_vec3 *forward)
 {
     const sc_skeleton *s = &m->skeleton;
     int head = find_bone(s, "head");
@@ -316,7 +319,10 @@ static int detect_forward(const sc_model *m, const leg_candidate *legs, int leg_
 }
 
 /* rotation angle of q about unit axis a, measured as the twist */
-static double twist(sc_quat q, sc_vec3 a) { return quat_twist_angle(q, a); }
+static double twist(sc_quat q, sc_vec3 a)
+{
+    return quat_twist_angle(q, a);
+}
 
 static sc_status compile_legs(sc_model *m, leg_candidate *cands, int count, char *err,
                               size_t err_len)
@@ -369,9 +375,9 @@ static sc_status compile_legs(sc_model *m, leg_candidate *cands, int count, char
             sc_model_joint *mj = &leg->joints[j];
             int bone = cand->chain[j];
             int parent = m->skeleton.bones[bone].parent;
-            sc_vec3 axis_world = v3_norm(v3_add(v3_add(v3_scale(outward, ja->axis.x),
-                                                       v3_scale(leg_y, ja->axis.y)),
-                                                v3_scale(m->frame.up, ja->axis.z)));
+            sc_vec3 axis_world =
+                v3_norm(v3_add(v3_add(v3_scale(outward, ja->axis.x), v3_scale(leg_y, ja->axis.y)),
+                               v3_scale(m->frame.up, ja->axis.z)));
             mj->bone = bone;
             mj->axis_parent = quat_rotate(quat_conj(m->rest_world_rot[parent]), axis_world);
             mj->axis_bone = quat_rotate(quat_conj(leg->rest_local[j]), mj->axis_parent);
@@ -424,7 +430,8 @@ sc_status sc_model_compile(const sc_skeleton *skeleton, const sc_attributes *att
                            const sc_model_def *def, sc_model **out, char *err, size_t err_len)
 {
     if (!skeleton || !attributes || !out)
-        return sc_fail(SC_ERR_INVALID, err, err_len, "model: skeleton, attributes and out are required");
+        return sc_fail(SC_ERR_INVALID, err, err_len,
+                       "model: skeleton, attributes and out are required");
     sc_status st = sc_attributes_validate(attributes, err, err_len);
     if (st != SC_OK)
         return st;
@@ -463,8 +470,8 @@ sc_status sc_model_compile(const sc_skeleton *skeleton, const sc_attributes *att
                 sc_model_free(m);
                 return SC_ERR_INVALID;
             }
-            cands[count].length = follow_chain(&m->skeleton, bone, cands[count].chain,
-                                               SC_MAX_LEG_JOINTS + 1);
+            cands[count].length =
+                follow_chain(&m->skeleton, bone, cands[count].chain, SC_MAX_LEG_JOINTS + 1);
             cands[count].side = i < per_side ? 'L' : 'R';
             cands[count].number = i % per_side + 1;
             count++;
@@ -480,16 +487,16 @@ sc_status sc_model_compile(const sc_skeleton *skeleton, const sc_attributes *att
     if (count != m->leg_count) {
         sc_fail(SC_ERR_INVALID, err, err_len,
                 "found %d legs (%s) but the attributes are for %d legs", count < 0 ? 0 : count,
-                m->detection == SC_DETECT_NAMING && found[0] ? found : "by geometry",
-                m->leg_count);
+                m->detection == SC_DETECT_NAMING && found[0] ? found : "by geometry", m->leg_count);
         sc_model_free(m);
         return SC_ERR_INVALID;
     }
     for (int i = 0; i < count; i++) {
         if (cands[i].length < 2) {
-            sc_fail(SC_ERR_INVALID, err, err_len,
-                    "leg starting at bone \"%s\" has no end effector (it must end in one leaf bone)",
-                    m->skeleton.bones[cands[i].chain[0]].name);
+            sc_fail(
+                SC_ERR_INVALID, err, err_len,
+                "leg starting at bone \"%s\" has no end effector (it must end in one leaf bone)",
+                m->skeleton.bones[cands[i].chain[0]].name);
             sc_model_free(m);
             return SC_ERR_INVALID;
         }
@@ -514,7 +521,8 @@ sc_status sc_model_compile(const sc_skeleton *skeleton, const sc_attributes *att
     }
     if (v3_len(up) < 0.5 || v3_dot(up, v3_sub(root_pos, feet)) <= 0) {
         sc_fail(SC_ERR_INVALID, err, err_len,
-                "cannot tell the creature's up axis: the feet are not below the body; give it explicitly");
+                "cannot tell the creature's up axis: the feet are not below the body; give it "
+                "explicitly");
         sc_model_free(m);
         return SC_ERR_INVALID;
     }
@@ -538,7 +546,8 @@ sc_status sc_model_compile(const sc_skeleton *skeleton, const sc_attributes *att
     m->frame.forward = forward;
     m->frame.left = v3_cross(up, forward);
     m->body_rotation = quat_from_axes(m->frame.forward, m->frame.left, m->frame.up);
-    m->root_in_body = quat_normalize(quat_mul(quat_conj(m->body_rotation), m->rest_world_rot[m->root]));
+    m->root_in_body =
+        quat_normalize(quat_mul(quat_conj(m->body_rotation), m->rest_world_rot[m->root]));
     m->rest_elevation = v3_dot(v3_sub(root_pos, feet), up);
 
     /* geometry-detected legs get sides from the body frame and ranks front to back */
@@ -590,13 +599,34 @@ sc_status sc_model_compile(const sc_skeleton *skeleton, const sc_attributes *att
     return SC_OK;
 }
 
-int sc_model_bone_count(const sc_model *model) { return model->skeleton.bone_count; }
-int sc_model_leg_count(const sc_model *model) { return model->leg_count; }
-int sc_model_root_bone(const sc_model *model) { return model->root; }
-sc_leg_detection sc_model_leg_detection(const sc_model *model) { return model->detection; }
-const sc_skeleton *sc_model_skeleton(const sc_model *model) { return &model->skeleton; }
-const sc_attributes *sc_model_attributes(const sc_model *model) { return &model->attributes; }
-sc_body_frame sc_model_body_frame(const sc_model *model) { return model->frame; }
+int sc_model_bone_count(const sc_model *model)
+{
+    return model->skeleton.bone_count;
+}
+int sc_model_leg_count(const sc_model *model)
+{
+    return model->leg_count;
+}
+int sc_model_root_bone(const sc_model *model)
+{
+    return model->root;
+}
+sc_leg_detection sc_model_leg_detection(const sc_model *model)
+{
+    return model->detection;
+}
+const sc_skeleton *sc_model_skeleton(const sc_model *model)
+{
+    return &model->skeleton;
+}
+const sc_attributes *sc_model_attributes(const sc_model *model)
+{
+    return &model->attributes;
+}
+sc_body_frame sc_model_body_frame(const sc_model *model)
+{
+    return model->frame;
+}
 
 sc_status sc_model_leg_info(const sc_model *model, int leg, sc_leg_info *out)
 {
@@ -628,7 +658,8 @@ void sc_model_forward_kinematics(const sc_model *model, const sc_vec3 *root_posi
     const sc_skeleton *s = &model->skeleton;
     /* world rotations are kept in a small stack buffer per call when possible */
     sc_quat stack_rot[128];
-    sc_quat *rot = s->bone_count <= 128 ? stack_rot : malloc(sizeof(sc_quat) * (size_t)s->bone_count);
+    sc_quat *rot =
+        s->bone_count <= 128 ? stack_rot : malloc(sizeof(sc_quat) * (size_t)s->bone_count);
     if (!rot)
         return;
     for (int k = 0; k < s->bone_count; k++) {
@@ -641,7 +672,8 @@ void sc_model_forward_kinematics(const sc_model *model, const sc_vec3 *root_posi
             pos = *root_position;
             rot[b] = *root_rotation;
         } else {
-            sc_vec3 pp = v3(out_positions[3 * p], out_positions[3 * p + 1], out_positions[3 * p + 2]);
+            sc_vec3 pp =
+                v3(out_positions[3 * p], out_positions[3 * p + 1], out_positions[3 * p + 2]);
             pos = v3_add(pp, quat_rotate(rot[p], v3_scale(s->bones[b].position, scale)));
             rot[b] = quat_mul(rot[p], quat_mul(quat_normalize(s->bones[b].rotation), delta));
         }

@@ -18,7 +18,7 @@ typedef struct sc_model_joint {
 typedef struct sc_model_leg {
     sc_leg_info info;
     sc_model_joint joints[SC_MAX_LEG_JOINTS];
-    int parent_bone;        /* the body bone the coxa hangs from */
+    int parent_bone;                        /* the body bone the coxa hangs from */
     sc_vec3 offsets[SC_MAX_LEG_JOINTS + 1]; /* rest position of each chain bone in its parent */
     sc_quat rest_local[SC_MAX_LEG_JOINTS + 1];
     sc_vec3 rest_foot_body; /* rest end effector in the body frame */
@@ -34,16 +34,16 @@ struct sc_model {
     int root;
     sc_leg_detection detection;
     sc_body_frame frame;
-    sc_quat body_rotation;    /* body axes in the skeleton frame */
-    sc_quat root_in_body;     /* root bone rest rotation relative to the body frame */
-    int *order;               /* bones sorted parents first */
-    sc_vec3 *rest_world_pos;  /* rest transforms in the skeleton frame */
+    sc_quat body_rotation;   /* body axes in the skeleton frame */
+    sc_quat root_in_body;    /* root bone rest rotation relative to the body frame */
+    int *order;              /* bones sorted parents first */
+    sc_vec3 *rest_world_pos; /* rest transforms in the skeleton frame */
     sc_quat *rest_world_rot;
     int leg_count;
     sc_model_leg legs[SC_MAX_LEGS];
-    sc_vec3 hull[16];         /* body collision hull points in the body frame */
+    sc_vec3 hull[16]; /* body collision hull points in the body frame */
     int hull_count;
-    double rest_elevation;    /* body origin over the rest feet's plane, metres */
+    double rest_elevation; /* body origin over the rest feet's plane, metres */
 };
 
 #endif

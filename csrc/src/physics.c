@@ -31,13 +31,14 @@ struct sc_physics {
     int body_capacity;
     int body_count;
     dBodyID *bodies;
-    physics_hull *hulls; /* one per body slot, used by hull bodies */
+    physics_hull *hulls;       /* one per body slot, used by hull bodies */
     unsigned long random_seed; /* this world's state of ODE's solver randomisation */
     int mesh_count;
     physics_mesh meshes[PHYSICS_MAX_MESHES];
 };
 
-/* ODE reports problems through handlers; by default its errors abort the host, so they are kept quiet */
+/* ODE reports problems through handlers; by default its errors abort the host, so they are kept
+ * quiet */
 static void quiet_handler(int errnum, const char *msg, va_list ap)
 {
     (void)errnum;
@@ -103,8 +104,8 @@ sc_status sc_physics_add_static_mesh(sc_physics *p, const double *positions, int
     for (int i = 0; i < 3 * triangle_count; i++)
         m->indices[i] = (dTriIndex)triangles[i];
     m->data = dGeomTriMeshDataCreate();
-    dGeomTriMeshDataBuildDouble(m->data, m->vertices, 3 * sizeof(double), vertex_count,
-                                m->indices, 3 * triangle_count, 3 * sizeof(dTriIndex));
+    dGeomTriMeshDataBuildDouble(m->data, m->vertices, 3 * sizeof(double), vertex_count, m->indices,
+                                3 * triangle_count, 3 * sizeof(dTriIndex));
     dGeomTriMeshDataPreprocess2(m->data, 1U << dTRIDATAPREPROCESS_BUILD_FACE_ANGLES, NULL);
     m->geom = dCreateTriMesh(p->space, m->data, NULL, NULL, NULL);
     p->mesh_count++;

@@ -1,4 +1,5 @@
-/* Private adapter over ODE: rigid bodies (creature hulls, target-node spheres) and static meshes. */
+/* Private adapter over ODE: rigid bodies (creature hulls, target-node spheres) and static meshes.
+ */
 #ifndef SCUTTLE_PHYSICS_H
 #define SCUTTLE_PHYSICS_H
 
@@ -11,11 +12,12 @@ sc_status sc_physics_create(sc_vec3 gravity, int max_bodies, sc_physics **out, c
                             size_t err_len);
 
 /* adds a static trimesh (copied, preprocessed with face angles) */
-sc_status sc_physics_add_static_mesh(sc_physics *physics, const double *positions,
-                                     int vertex_count, const int32_t *triangles,
-                                     int triangle_count, char *err, size_t err_len);
+sc_status sc_physics_add_static_mesh(sc_physics *physics, const double *positions, int vertex_count,
+                                     const int32_t *triangles, int triangle_count, char *err,
+                                     size_t err_len);
 
-/* adds a dynamic body with a box-shaped convex hull spanning lo..hi in its own frame; returns its handle */
+/* adds a dynamic body with a box-shaped convex hull spanning lo..hi in its own frame; returns its
+ * handle */
 int sc_physics_add_hull_body(sc_physics *physics, double mass, sc_vec3 lo, sc_vec3 hi,
                              sc_vec3 position, sc_quat rotation);
 

@@ -28,13 +28,20 @@ struct sc_query {
 static const char *device_error(RTCDevice device)
 {
     switch (rtcGetDeviceError(device)) {
-    case RTC_ERROR_NONE: return "no error";
-    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
-    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
-    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
-    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
-    case RTC_ERROR_CANCELLED: return "cancelled";
-    default: return "unknown error";
+    case RTC_ERROR_NONE:
+        return "no error";
+    case RTC_ERROR_INVALID_ARGUMENT:
+        return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION:
+        return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY:
+        return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU:
+        return "unsupported CPU";
+    case RTC_ERROR_CANCELLED:
+        return "cancelled";
+    default:
+        return "unknown error";
     }
 }
 
@@ -57,8 +64,7 @@ sc_status sc_query_create(sc_query **out, char *err, size_t err_len)
 }
 
 sc_status sc_query_add_mesh(sc_query *q, const double *positions, int vertex_count,
-                            const int32_t *triangles, int triangle_count, char *err,
-                            size_t err_len)
+                            const int32_t *triangles, int triangle_count, char *err, size_t err_len)
 {
     if (q->committed)
         return sc_fail(SC_ERR_STATE, err, err_len, "mesh added after commit");
@@ -99,7 +105,10 @@ sc_status sc_query_commit(sc_query *q, char *err, size_t err_len)
     return SC_OK;
 }
 
-int sc_query_triangle_count(const sc_query *q) { return q->triangle_count; }
+int sc_query_triangle_count(const sc_query *q)
+{
+    return q->triangle_count;
+}
 
 void sc_query_free(sc_query *q)
 {

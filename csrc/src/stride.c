@@ -1,4 +1,5 @@
-/* Stride paths (paper §5.2-5.3): the ellipse of Fig. 3 and cubic Bezier paths, in unit coordinates. */
+/* Stride paths (paper §5.2-5.3): the ellipse of Fig. 3 and cubic Bezier paths, in unit coordinates.
+ */
 #include <math.h>
 
 #include "scuttle/stride.h"

@@ -13,21 +13,42 @@ static inline sc_vec3 v3(double x, double y, double z)
     sc_vec3 r = {x, y, z};
     return r;
 }
-static inline sc_vec3 v3_add(sc_vec3 a, sc_vec3 b) { return v3(a.x + b.x, a.y + b.y, a.z + b.z); }
-static inline sc_vec3 v3_sub(sc_vec3 a, sc_vec3 b) { return v3(a.x - b.x, a.y - b.y, a.z - b.z); }
-static inline sc_vec3 v3_scale(sc_vec3 a, double s) { return v3(a.x * s, a.y * s, a.z * s); }
+static inline sc_vec3 v3_add(sc_vec3 a, sc_vec3 b)
+{
+    return v3(a.x + b.x, a.y + b.y, a.z + b.z);
+}
+static inline sc_vec3 v3_sub(sc_vec3 a, sc_vec3 b)
+{
+    return v3(a.x - b.x, a.y - b.y, a.z - b.z);
+}
+static inline sc_vec3 v3_scale(sc_vec3 a, double s)
+{
+    return v3(a.x * s, a.y * s, a.z * s);
+}
 static inline sc_vec3 v3_madd(sc_vec3 a, sc_vec3 b, double s)
 {
     return v3(a.x + b.x * s, a.y + b.y * s, a.z + b.z * s);
 }
-static inline double v3_dot(sc_vec3 a, sc_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline double v3_dot(sc_vec3 a, sc_vec3 b)
+{
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 static inline sc_vec3 v3_cross(sc_vec3 a, sc_vec3 b)
 {
     return v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
-static inline double v3_len(sc_vec3 a) { return sqrt(v3_dot(a, a)); }
-static inline double v3_dist(sc_vec3 a, sc_vec3 b) { return v3_len(v3_sub(a, b)); }
-static inline sc_vec3 v3_lerp(sc_vec3 a, sc_vec3 b, double t) { return v3_madd(a, v3_sub(b, a), t); }
+static inline double v3_len(sc_vec3 a)
+{
+    return sqrt(v3_dot(a, a));
+}
+static inline double v3_dist(sc_vec3 a, sc_vec3 b)
+{
+    return v3_len(v3_sub(a, b));
+}
+static inline sc_vec3 v3_lerp(sc_vec3 a, sc_vec3 b, double t)
+{
+    return v3_madd(a, v3_sub(b, a), t);
+}
 
 /* unit vector of a, or fallback when a is (nearly) zero */
 static inline sc_vec3 v3_norm_or(sc_vec3 a, sc_vec3 fallback)
@@ -35,19 +56,31 @@ static inline sc_vec3 v3_norm_or(sc_vec3 a, sc_vec3 fallback)
     double l = v3_len(a);
     return l > 1e-12 ? v3_scale(a, 1.0 / l) : fallback;
 }
-static inline sc_vec3 v3_norm(sc_vec3 a) { return v3_norm_or(a, v3(0, 0, 0)); }
+static inline sc_vec3 v3_norm(sc_vec3 a)
+{
+    return v3_norm_or(a, v3(0, 0, 0));
+}
 
 /* a with its component along unit n removed */
-static inline sc_vec3 v3_reject(sc_vec3 a, sc_vec3 n) { return v3_madd(a, n, -v3_dot(a, n)); }
+static inline sc_vec3 v3_reject(sc_vec3 a, sc_vec3 n)
+{
+    return v3_madd(a, n, -v3_dot(a, n));
+}
 
-static inline int v3_finite(sc_vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
+static inline int v3_finite(sc_vec3 a)
+{
+    return isfinite(a.x) && isfinite(a.y) && isfinite(a.z);
+}
 
 static inline sc_quat quat(double w, double x, double y, double z)
 {
     sc_quat q = {w, x, y, z};
     return q;
 }
-static inline sc_quat quat_identity(void) { return quat(1, 0, 0, 0); }
+static inline sc_quat quat_identity(void)
+{
+    return quat(1, 0, 0, 0);
+}
 
 static inline sc_quat quat_mul(sc_quat a, sc_quat b)
 {
@@ -56,7 +89,10 @@ static inline sc_quat quat_mul(sc_quat a, sc_quat b)
                 a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
                 a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w);
 }
-static inline sc_quat quat_conj(sc_quat q) { return quat(q.w, -q.x, -q.y, -q.z); }
+static inline sc_quat quat_conj(sc_quat q)
+{
+    return quat(q.w, -q.x, -q.y, -q.z);
+}
 
 static inline sc_quat quat_normalize(sc_quat q)
 {

@@ -47,7 +47,8 @@ sc_status sc_world_create(const sc_world_def *def, sc_world **out, char *err, si
 {
     sc_world_def d = def ? *def : sc_default_world_def();
     if (d.substeps < 1 || d.substeps > 64)
-        return sc_fail(SC_ERR_INVALID, err, err_len, "world: substeps must be 1..64, not %d", d.substeps);
+        return sc_fail(SC_ERR_INVALID, err, err_len, "world: substeps must be 1..64, not %d",
+                       d.substeps);
     if (d.max_creatures < 1 || d.max_creatures > 65536)
         return sc_fail(SC_ERR_INVALID, err, err_len, "world: max_creatures must be 1..65536");
     if (!v3_finite(d.gravity))
@@ -57,9 +58,12 @@ sc_status sc_world_create(const sc_world_def *def, sc_world **out, char *err, si
         return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory creating the world");
     w->def = d;
     w->creatures = calloc((size_t)d.max_creatures, sizeof(sc_creature));
-    sc_status st = w->creatures ? SC_OK : sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory creating the world");
+    sc_status st = w->creatures
+                       ? SC_OK
+                       : sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory creating the world");
     if (st == SC_OK)
-        st = sc_physics_create(d.gravity, d.max_creatures * (SC_MAX_LEGS + 1), &w->physics, err, err_len);
+        st = sc_physics_create(d.gravity, d.max_creatures * (SC_MAX_LEGS + 1), &w->physics, err,
+                               err_len);
     if (st == SC_OK)
         st = sc_query_create(&w->query, err, err_len);
     if (st != SC_OK) {
@@ -83,8 +87,7 @@ void sc_world_free(sc_world *w)
 }
 
 sc_status sc_world_add_mesh(sc_world *w, const double *positions, int vertex_count,
-                            const int32_t *triangles, int triangle_count, char *err,
-                            size_t err_len)
+                            const int32_t *triangles, int triangle_count, char *err, size_t err_len)
 {
     if (w->committed)
         return sc_fail(SC_ERR_STATE, err, err_len, "world: meshes must be added before commit");
@@ -94,7 +97,8 @@ sc_status sc_world_add_mesh(sc_world *w, const double *positions, int vertex_cou
                        vertex_count, triangle_count);
     for (int i = 0; i < 3 * vertex_count; i++)
         if (!isfinite(positions[i]))
-            return sc_fail(SC_ERR_INVALID, err, err_len, "world: mesh vertex %d is not finite", i / 3);
+            return sc_fail(SC_ERR_INVALID, err, err_len, "world: mesh vertex %d is not finite",
+                           i / 3);
     for (int i = 0; i < 3 * triangle_count; i++)
         if (triangles[i] < 0 || triangles[i] >= vertex_count)
             return sc_fail(SC_ERR_INVALID, err, err_len,
@@ -113,7 +117,8 @@ sc_status sc_world_commit(sc_world *w, char *err, size_t err_len)
     if (w->committed)
         return SC_OK;
     if (sc_query_triangle_count(w->query) == 0)
-        return sc_fail(SC_ERR_INVALID, err, err_len, "world: the environment is empty (no triangles)");
+        return sc_fail(SC_ERR_INVALID, err, err_len,
+                       "world: the environment is empty (no triangles)");
     sc_status st = sc_query_commit(w->query, err, err_len);
     if (st == SC_OK)
         w->committed = 1;
@@ -124,12 +129,15 @@ sc_status sc_world_add_creature(sc_world *w, const sc_model *model, const sc_cre
                                 int *out_id, char *err, size_t err_len)
 {
     if (!w->committed)
-        return sc_fail(SC_ERR_STATE, err, err_len, "world: commit the environment before adding creatures");
+        return sc_fail(SC_ERR_STATE, err, err_len,
+                       "world: commit the environment before adding creatures");
     if (w->creature_count >= w->def.max_creatures)
-        return sc_fail(SC_ERR_INVALID, err, err_len, "world: full (%d creatures)", w->def.max_creatures);
+        return sc_fail(SC_ERR_INVALID, err, err_len, "world: full (%d creatures)",
+                       w->def.max_creatures);
     sc_creature_def d = def ? *def : sc_default_creature_def();
     sc_creature_env env = env_of(w);
-    sc_status st = sc_creature_init(&w->creatures[w->creature_count], model, &d, &env, err, err_len);
+    sc_status st =
+        sc_creature_init(&w->creatures[w->creature_count], model, &d, &env, err, err_len);
     if (st != SC_OK)
         return st;
     sc_creature_solve_pose(&w->creatures[w->creature_count], &env);
@@ -139,7 +147,10 @@ sc_status sc_world_add_creature(sc_world *w, const sc_model *model, const sc_cre
     return SC_OK;
 }
 
-int sc_world_creature_count(const sc_world *w) { return w->creature_count; }
+int sc_world_creature_count(const sc_world *w)
+{
+    return w->creature_count;
+}
 
 sc_status sc_world_set_steering(sc_world *w, int id, const sc_steering *steering, char *err,
                                 size_t err_len)
@@ -147,11 +158,14 @@ sc_status sc_world_set_steering(sc_world *w, int id, const sc_steering *steering
     if (id < 0 || id >= w->creature_count)
         return sc_fail(SC_ERR_INVALID, err, err_len, "world: no creature %d", id);
     if (steering->mode < SC_STEER_IDLE || steering->mode > SC_STEER_GOAL)
-        return sc_fail(SC_ERR_INVALID, err, err_len, "steering: unknown mode %d", (int)steering->mode);
-    if (!v3_finite(steering->velocity) || !v3_finite(steering->goal) || !isfinite(steering->speed) ||
-        !isfinite(steering->arrive_radius) || steering->speed < 0 || steering->arrive_radius < 0)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "steering: unknown mode %d",
+                       (int)steering->mode);
+    if (!v3_finite(steering->velocity) || !v3_finite(steering->goal) ||
+        !isfinite(steering->speed) || !isfinite(steering->arrive_radius) || steering->speed < 0 ||
+        steering->arrive_radius < 0)
         return sc_fail(SC_ERR_INVALID, err, err_len,
-                       "steering: velocity, goal, speed and arrive_radius must be finite, speed and radius >= 0");
+                       "steering: velocity, goal, speed and arrive_radius must be finite, speed "
+                       "and radius >= 0");
     w->creatures[id].steering = *steering;
     return SC_OK;
 }
@@ -198,7 +212,8 @@ sc_status sc_world_read_creature(const sc_world *w, int id, sc_creature_output *
     out->root_rotation[0] = root.w, out->root_rotation[1] = root.x;
     out->root_rotation[2] = root.y, out->root_rotation[3] = root.z;
     if (out->bone_rotations)
-        memcpy(out->bone_rotations, c->bone_rotations, sizeof(double) * 4 * (size_t)m->skeleton.bone_count);
+        memcpy(out->bone_rotations, c->bone_rotations,
+               sizeof(double) * 4 * (size_t)m->skeleton.bone_count);
     for (int i = 0; i < m->leg_count; i++) {
         const sc_leg_sim *sim = &c->legs[i];
         sc_vec3 t = sc_physics_position(w->physics, sim->body);
@@ -212,10 +227,11 @@ sc_status sc_world_read_creature(const sc_world *w, int id, sc_creature_output *
             out->targets[3 * i] = t.x, out->targets[3 * i + 1] = t.y, out->targets[3 * i + 2] = t.z;
         if (out->contacts)
             out->contacts[3 * i] = sim->contact.x, out->contacts[3 * i + 1] = sim->contact.y,
-            out->contacts[3 * i + 2] = sim->contact.z;
+                              out->contacts[3 * i + 2] = sim->contact.z;
         if (out->contact_normals)
-            out->contact_normals[3 * i] = sim->normal.x, out->contact_normals[3 * i + 1] = sim->normal.y,
-            out->contact_normals[3 * i + 2] = sim->normal.z;
+            out->contact_normals[3 * i] = sim->normal.x,
+                                     out->contact_normals[3 * i + 1] = sim->normal.y,
+                                     out->contact_normals[3 * i + 2] = sim->normal.z;
     }
     return SC_OK;
 }

@@ -56,7 +56,8 @@ static double measure(const sc_model *model, const test_mesh *mesh, int count, i
     int side = (int)ceil(sqrt(count));
     for (int k = 0; k < count; k++) {
         sc_creature_def def = sc_default_creature_def();
-        def.position = (sc_vec3){-1.5 + 3.0 * (k % side) / side, -1.5 + 3.0 * (k / side) / side, 0.05};
+        def.position =
+            (sc_vec3){-1.5 + 3.0 * (k % side) / side, -1.5 + 3.0 * (k / side) / side, 0.05};
         def.seed = (uint64_t)k + 1;
         int id;
         if (sc_world_add_creature(world, model, &def, &id, err, sizeof err) != SC_OK) {
@@ -91,17 +92,18 @@ int main(int argc, char **argv)
         meshes[g] = rock_field(grids[g], 4.0);
     double table[3][3];
     printf("scuttle step benchmark: huntsman, 60 Hz frames, 4 substeps, one core\n");
-    printf("%-12s %10s %12s %14s %10s\n", "triangles", "creatures", "us/creature", "ratio to flat", "frames");
+    printf("%-12s %10s %12s %14s %10s\n", "triangles", "creatures", "us/creature", "ratio to flat",
+           "frames");
     for (int g = 0; g < 3; g++) {
         for (int c = 0; c < 3; c++) {
             int frames = counts[c] >= 256 ? 60 : 240;
             table[g][c] = measure(model, &meshes[g], counts[c], frames);
-            printf("%-12d %10d %12.2f %14.2f %10d\n", meshes[g].triangle_count, counts[c], table[g][c],
-                   table[g][c] / table[0][c], frames);
+            printf("%-12d %10d %12.2f %14.2f %10d\n", meshes[g].triangle_count, counts[c],
+                   table[g][c], table[g][c] / table[0][c], frames);
         }
     }
-    printf("growth 1 -> 256 creatures on %d triangles: %.2fx per creature\n", meshes[2].triangle_count,
-           table[2][2] / table[2][0]);
+    printf("growth 1 -> 256 creatures on %d triangles: %.2fx per creature\n",
+           meshes[2].triangle_count, table[2][2] / table[2][0]);
     for (int g = 0; g < 3; g++)
         test_mesh_free(&meshes[g]);
     sc_model_free(model);

@@ -65,9 +65,11 @@ int main(void)
             previous[l] = states[l];
         }
     }
-    printf("strikes %d, at 50%% of the path %d, phases %.3f..%.3f\n", strikes, strikes_at_half, lowest, highest);
+    printf("strikes %d, at 50%% of the path %d, phases %.3f..%.3f\n", strikes, strikes_at_half,
+           lowest, highest);
     CHECKF(strikes >= 4 * legs, "only %d strikes in 4 s", strikes);
-    CHECKF(strikes_at_half == strikes, "%d of %d strikes not at 50%%", strikes - strikes_at_half, strikes);
+    CHECKF(strikes_at_half == strikes, "%d of %d strikes not at 50%%", strikes - strikes_at_half,
+           strikes);
     CHECK(off_ground == 0);
     CHECKF(moved_while_anchored == 0, "anchored target nodes moved %d times", moved_while_anchored);
     sc_world_free(world);

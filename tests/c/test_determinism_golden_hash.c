@@ -76,8 +76,9 @@ int main(void)
     for (size_t g = 0; g < sizeof GOLDEN / sizeof GOLDEN[0]; g++) {
         if (strcmp(GOLDEN[g].build, SCUTTLE_BUILD_KEY) == 0) {
             known = 1;
-            CHECKF(first == GOLDEN[g].hash, "%s: golden hash 0x%016" PRIx64 " changed to 0x%016" PRIx64,
-                   SCUTTLE_BUILD_KEY, GOLDEN[g].hash, first);
+            CHECKF(first == GOLDEN[g].hash,
+                   "%s: golden hash 0x%016" PRIx64 " changed to 0x%016" PRIx64, SCUTTLE_BUILD_KEY,
+                   GOLDEN[g].hash, first);
         }
     }
     if (!known)
@@ -96,7 +97,8 @@ int main(void)
     sc_world_set_steering(a, ia, &steer, err, sizeof err);
     sc_world_set_steering(b, ib, &steer, err, sizeof err);
     int bones = sc_model_bone_count(model);
-    double *ra = malloc(sizeof(double) * 4 * (size_t)bones), *rb = malloc(sizeof(double) * 4 * (size_t)bones);
+    double *ra = malloc(sizeof(double) * 4 * (size_t)bones),
+           *rb = malloc(sizeof(double) * 4 * (size_t)bones);
     int differing = 0;
     for (int f = 0; f < 200; f++) {
         sc_world_step(a, 1.0 / 60, err, sizeof err);

@@ -44,8 +44,9 @@ static void check_species(const char *name)
             }
             for (int j = 0; j < info.joint_count; j++)
                 if (trial % 2 == 0)
-                    angles[j] = fmax(fmin(angles[j], (joints[j].max_deg - joints[j].rest_deg) * PI / 180),
-                                     (joints[j].min_deg - joints[j].rest_deg) * PI / 180);
+                    angles[j] =
+                        fmax(fmin(angles[j], (joints[j].max_deg - joints[j].rest_deg) * PI / 180),
+                             (joints[j].min_deg - joints[j].rest_deg) * PI / 180);
             sc_vec3 target = sc_ik_leg_end(model, leg, &parent_pos, &parent_rot, 1.0, truth);
             sc_ik_result result;
             sc_ik_def def = sc_default_ik_def();
@@ -62,8 +63,10 @@ static void check_species(const char *name)
                        "%s leg %d joint %d at %g outside %g..%g", name, leg, j, deg,
                        joints[j].min_deg, joints[j].max_deg);
             }
-            /* an unreachable target: twice the leg length away; limits still hold, nothing explodes */
-            sc_vec3 far = {parent_pos.x + 2 * info.length, parent_pos.y, parent_pos.z - info.length};
+            /* an unreachable target: twice the leg length away; limits still hold, nothing explodes
+             */
+            sc_vec3 far = {parent_pos.x + 2 * info.length, parent_pos.y,
+                           parent_pos.z - info.length};
             CHECK(sc_ik_solve_leg(model, leg, &parent_pos, &parent_rot, 1.0, &far, &def, angles,
                                   &result) == SC_OK);
             CHECK(isfinite(result.error) && result.error > 0.5 * info.length);
@@ -97,8 +100,10 @@ static void check_species(const char *name)
     /* the coxa's parent is the root, placed at the origin with no rotation */
     sc_vec3 end = sc_ik_leg_end(model, 0, &root, &identity, 1.0, zero);
     const double *foot = positions + 3 * info.bones[info.joint_count];
-    CHECKF(fabs(end.x - foot[0]) < 1e-12 && fabs(end.y - foot[1]) < 1e-12 && fabs(end.z - foot[2]) < 1e-12,
-           "%s: IK chain (%g %g %g) vs FK (%g %g %g)", name, end.x, end.y, end.z, foot[0], foot[1], foot[2]);
+    CHECKF(fabs(end.x - foot[0]) < 1e-12 && fabs(end.y - foot[1]) < 1e-12 &&
+               fabs(end.z - foot[2]) < 1e-12,
+           "%s: IK chain (%g %g %g) vs FK (%g %g %g)", name, end.x, end.y, end.z, foot[0], foot[1],
+           foot[2]);
     free(rotations);
     free(positions);
     sc_model_free(model);

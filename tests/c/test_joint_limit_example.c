@@ -1,4 +1,5 @@
-/* Paper §4.2: a femur at rest 45 degrees about its axis with limits +25/-11 may turn from 34 to 70. */
+/* Paper §4.2: a femur at rest 45 degrees about its axis with limits +25/-11 may turn from 34 to 70.
+ */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -38,28 +39,31 @@ static sc_skeleton *make_octopod(void)
             double half = 0.5 * angle;
             const char *segment[3] = {"coxa", "femur", "foot"};
             for (int k = 0; k < 3; k++) {
-                snprintf(storage[side * 4 + rank][k], 16, "%c%d_%s", side ? 'R' : 'L', rank + 1, segment[k]);
+                snprintf(storage[side * 4 + rank][k], 16, "%c%d_%s", side ? 'R' : 'L', rank + 1,
+                         segment[k]);
                 names[b + k] = storage[side * 4 + rank][k];
                 parents[b + k] = k == 0 ? 0 : b + k - 1;
             }
             rotations[4 * b] = cos(half), rotations[4 * b + 1] = 0, rotations[4 * b + 2] = 0,
-            rotations[4 * b + 3] = sin(half);
+                          rotations[4 * b + 3] = sin(half);
             /* femur: at the coxa's tip, turned 45 degrees about the coxa's local x */
             positions[3 * (b + 1) + 1] = 0.01;
-            /* local x is minus the leg frame's pitch axis on both sides: -45 about x is +45 about it */
+            /* local x is minus the leg frame's pitch axis on both sides: -45 about x is +45 about
+             * it */
             double tilt = -PI / 4;
             rotations[4 * (b + 1)] = cos(tilt / 2), rotations[4 * (b + 1) + 1] = sin(tilt / 2),
-            rotations[4 * (b + 1) + 2] = 0, rotations[4 * (b + 1) + 3] = 0;
+                               rotations[4 * (b + 1) + 2] = 0, rotations[4 * (b + 1) + 3] = 0;
             /* foot at the femur's tip */
             positions[3 * (b + 2) + 1] = 0.03;
-            rotations[4 * (b + 2)] = 1, rotations[4 * (b + 2) + 1] = 0, rotations[4 * (b + 2) + 2] = 0,
-            rotations[4 * (b + 2) + 3] = 0;
+            rotations[4 * (b + 2)] = 1, rotations[4 * (b + 2) + 1] = 0,
+                               rotations[4 * (b + 2) + 2] = 0, rotations[4 * (b + 2) + 3] = 0;
             b += 3;
         }
     }
     sc_skeleton *skeleton = NULL;
     char err[256];
-    if (sc_skeleton_from_arrays(b, names, parents, positions, rotations, &skeleton, err, sizeof err) != SC_OK)
+    if (sc_skeleton_from_arrays(b, names, parents, positions, rotations, &skeleton, err,
+                                sizeof err) != SC_OK)
         fprintf(stderr, "%s\n", err);
     return skeleton;
 }

@@ -71,7 +71,8 @@ int main(void)
         mean_error /= samples;
     printf("body up vs plane normal over the last 2 s: %.2f degrees (plane tilted %.1f degrees)\n",
            mean_error, acos(n[2]) * 180 / PI);
-    CHECKF(samples > 0 && mean_error < 3.0, "body up is %.2f degrees off the plane normal", mean_error);
+    CHECKF(samples > 0 && mean_error < 3.0, "body up is %.2f degrees off the plane normal",
+           mean_error);
     sc_world_free(world);
     sc_model_free(model);
     return sc_test_finish("orientation tilted plane");

@@ -40,7 +40,8 @@ int main(void)
     }
 
     /* a spliced Bezier path is continuous at the splice and ends at its last control point */
-    sc_stride_path spliced = {SC_STRIDE_SPLICED, 2,
+    sc_stride_path spliced = {SC_STRIDE_SPLICED,
+                              2,
                               {{{0, 0}, {0, 0.8}, {0.3, 1.2}, {0.5, 1.0}},
                                {{0.5, 1.0}, {0.7, 0.8}, {1.0, 0.5}, {1.0, -0.2}}}};
     double xa, ya, xb, yb;

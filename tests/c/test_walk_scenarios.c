@@ -112,7 +112,8 @@ static walk_metrics walk(sc_model *model, int stairs, sc_vec3 goal)
         }
         if (anchored < result.fewest_anchored)
             result.fewest_anchored = anchored;
-        double dist = sqrt(pow(root.x - goal.x, 2) + pow(root.y - goal.y, 2) + pow(root.z - goal.z, 2));
+        double dist =
+            sqrt(pow(root.x - goal.x, 2) + pow(root.y - goal.y, 2) + pow(root.z - goal.z, 2));
         if (dist < 0.1 && result.reached_frame < 0)
             result.reached_frame = f;
         result.final_distance = dist;
@@ -129,9 +130,11 @@ static void check_walk(const char *name, walk_metrics m, int legs)
            "deepest leg point %.3f mm, fewest anchored %d/%d, non-finite frames %d\n",
            name, m.reached_frame, m.final_distance, m.worst_slip * 1e3, m.worst_depth * 1e3,
            m.fewest_anchored, legs, m.non_finite);
-    CHECKF(m.reached_frame >= 0, "%s: goal not reached (%.3f m away at the end)", name, m.final_distance);
+    CHECKF(m.reached_frame >= 0, "%s: goal not reached (%.3f m away at the end)", name,
+           m.final_distance);
     CHECKF(m.worst_slip <= 1e-3, "%s: an anchored foot moved %.3f mm", name, m.worst_slip * 1e3);
-    CHECKF(m.worst_depth <= 2e-3, "%s: a leg point %.3f mm below the surface", name, m.worst_depth * 1e3);
+    CHECKF(m.worst_depth <= 2e-3, "%s: a leg point %.3f mm below the surface", name,
+           m.worst_depth * 1e3);
     CHECKF(m.fewest_anchored * 2 >= legs, "%s: only %d feet anchored", name, m.fewest_anchored);
     CHECKF(m.non_finite == 0, "%s: %d frames with non-finite output", name, m.non_finite);
 }

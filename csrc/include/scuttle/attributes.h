@@ -10,10 +10,10 @@ extern "C" {
 
 /** Stepping orders of the gait generator (paper §5.2). */
 typedef enum sc_gait {
-    SC_GAIT_TRIPOD = 0,    /* hexapod: two alternating tripods */
-    SC_GAIT_RIPPLE = 1,    /* hexapod: back-to-front ripple, sides half a cycle apart */
-    SC_GAIT_TETRAPOD = 2,  /* octopod: alternating tetrapods (L1 R2 L3 R4 / R1 L2 R3 L4) */
-    SC_GAIT_WAVE = 3,      /* octopod: back-to-front metachronal wave */
+    SC_GAIT_TRIPOD = 0,   /* hexapod: two alternating tripods */
+    SC_GAIT_RIPPLE = 1,   /* hexapod: back-to-front ripple, sides half a cycle apart */
+    SC_GAIT_TETRAPOD = 2, /* octopod: alternating tetrapods (L1 R2 L3 R4 / R1 L2 R3 L4) */
+    SC_GAIT_WAVE = 3,     /* octopod: back-to-front metachronal wave */
     SC_GAIT_COUNT = 4
 } sc_gait;
 
@@ -23,10 +23,10 @@ typedef enum sc_gait {
 /** One hinge joint of a leg: axis in the leg frame, limits relative to rest, stiffness. */
 typedef struct sc_joint_attr {
     char segment[SC_ATTR_NAME_MAX]; /* segment the joint moves: "coxa", "femur", "tibia", ... */
-    sc_vec3 axis;       /* unit hinge axis in the leg frame: x outward, y = z × x, z creature up */
-    double limit_min;   /* degrees relative to the rest pose, <= 0 */
-    double limit_max;   /* degrees relative to the rest pose, >= 0 */
-    double stiffness;   /* > 0; higher moves less in IK (weights the solver) */
+    sc_vec3 axis;     /* unit hinge axis in the leg frame: x outward, y = z × x, z creature up */
+    double limit_min; /* degrees relative to the rest pose, <= 0 */
+    double limit_max; /* degrees relative to the rest pose, >= 0 */
+    double stiffness; /* > 0; higher moves less in IK (weights the solver) */
 } sc_joint_attr;
 
 /** Per-leg attributes (paper §5.1 local parameters). */
@@ -41,19 +41,20 @@ typedef struct sc_leg_attr {
 /** A creature's attributes: global parameters and one entry per leg. */
 typedef struct sc_attributes {
     char species[SC_ATTR_NAME_MAX];
-    int leg_count;            /* 6 or 8 */
-    double max_speed;         /* MaxSpeed: m/s */
-    double init_elev;         /* initElev: body height over the feet's surface, metres */
-    double init_duration;     /* initDuration: seconds of one full stride path at MaxSpeed */
-    double init_orient_sens;  /* initOrientSens: c1 of the orientation torque, 1/s^2 */
-    double init_orient_bias;  /* initOrientBias: weight of the front legs in pitch, >= 1 */
-    double orient_damping;    /* c2 of the orientation torque, 1/s */
-    double body_mass;         /* kg */
+    int leg_count;           /* 6 or 8 */
+    double max_speed;        /* MaxSpeed: m/s */
+    double init_elev;        /* initElev: body height over the feet's surface, metres */
+    double init_duration;    /* initDuration: seconds of one full stride path at MaxSpeed */
+    double init_orient_sens; /* initOrientSens: c1 of the orientation torque, 1/s^2 */
+    double init_orient_bias; /* initOrientBias: weight of the front legs in pitch, >= 1 */
+    double orient_damping;   /* c2 of the orientation torque, 1/s */
+    double body_mass;        /* kg */
     sc_gait gait;
     sc_leg_attr legs[SC_MAX_LEGS];
 } sc_attributes;
 
-/** Fills *out with the defaults for a creature of leg_count legs (6 or 8); the one source of defaults. */
+/** Fills *out with the defaults for a creature of leg_count legs (6 or 8); the one source of
+ * defaults. */
 sc_status sc_attributes_default(int leg_count, sc_attributes *out, char *err, size_t err_len);
 
 /** Loads a JSON preset; errors read "FILE:LINE:COL: key.path: message". */

@@ -12,10 +12,11 @@ extern "C" {
 /** Solver settings; defaults from sc_default_ik_def(). */
 typedef struct sc_ik_def {
     int max_iterations; /* per solve, default 64 */
-    double tolerance;   /* stop when the foot is this close to the target, as a fraction of leg length */
-    double damping;     /* lambda of damped least squares, as a fraction of leg length */
-    double rest_pull;   /* null-space pull toward the rest pose per iteration, 0..1 */
-    int use_floor;       /* keep the joints above the plane through floor_point */
+    double
+        tolerance; /* stop when the foot is this close to the target, as a fraction of leg length */
+    double damping;       /* lambda of damped least squares, as a fraction of leg length */
+    double rest_pull;     /* null-space pull toward the rest pose per iteration, 0..1 */
+    int use_floor;        /* keep the joints above the plane through floor_point */
     sc_vec3 floor_point;  /* a point of the surface under the leg, world */
     sc_vec3 floor_normal; /* its unit normal, pointing away from the surface */
 } sc_ik_def;
@@ -25,13 +26,14 @@ sc_ik_def sc_default_ik_def(void);
 
 /** Outcome of one solve. */
 typedef struct sc_ik_result {
-    double error;    /* distance from end effector to target, metres */
+    double error; /* distance from end effector to target, metres */
     int iterations;
-    int at_limit;    /* number of joints held at a limit */
+    int at_limit; /* number of joints held at a limit */
 } sc_ik_result;
 
 /** Solves leg so its end effector reaches target; parent_* is the world transform of the coxa's
-    parent bone; angles[joint_count] (radians relative to rest) are the warm start and the answer. */
+    parent bone; angles[joint_count] (radians relative to rest) are the warm start and the answer.
+ */
 sc_status sc_ik_solve_leg(const sc_model *model, int leg, const sc_vec3 *parent_position,
                           const sc_quat *parent_rotation, double scale, const sc_vec3 *target,
                           const sc_ik_def *def, double *angles, sc_ik_result *out);

@@ -1,4 +1,5 @@
-/* Scuttle creature model: the immutable compilation of a skeleton and its attributes (like mjModel). */
+/* Scuttle creature model: the immutable compilation of a skeleton and its attributes (like
+ * mjModel). */
 #ifndef SCUTTLE_MODEL_H
 #define SCUTTLE_MODEL_H
 
@@ -70,11 +71,11 @@ sc_body_frame sc_model_body_frame(const sc_model *model);
 
 /** A compiled leg: its bones from coxa to end effector and rest measurements. */
 typedef struct sc_leg_info {
-    char name[SC_ATTR_NAME_MAX]; /* "L1".."R4" */
-    int joint_count;             /* hinge joints, one per jointed bone */
+    char name[SC_ATTR_NAME_MAX];      /* "L1".."R4" */
+    int joint_count;                  /* hinge joints, one per jointed bone */
     int bones[SC_MAX_LEG_JOINTS + 1]; /* joint bones, then the end effector bone */
-    double length;               /* sum of segment lengths at rest, metres */
-    sc_vec3 rest_foot;           /* end effector at rest, in the body frame */
+    double length;                    /* sum of segment lengths at rest, metres */
+    sc_vec3 rest_foot;                /* end effector at rest, in the body frame */
 } sc_leg_info;
 
 /** Fills *out for leg (0..leg_count-1, ordered L1..Ln, R1..Rn). */
@@ -83,10 +84,10 @@ sc_status sc_model_leg_info(const sc_model *model, int leg, sc_leg_info *out);
 /** A compiled hinge joint: axis and limits as absolute angles about that axis. */
 typedef struct sc_joint_info {
     int bone;
-    sc_vec3 axis;     /* unit axis in the parent bone's frame (constant while the parent moves) */
-    double rest_deg;  /* twist of the rest rotation about the axis, degrees */
-    double min_deg;   /* absolute lower limit: rest + limit_min */
-    double max_deg;   /* absolute upper limit: rest + limit_max */
+    sc_vec3 axis;    /* unit axis in the parent bone's frame (constant while the parent moves) */
+    double rest_deg; /* twist of the rest rotation about the axis, degrees */
+    double min_deg;  /* absolute lower limit: rest + limit_min */
+    double max_deg;  /* absolute upper limit: rest + limit_max */
     double stiffness;
 } sc_joint_info;
 

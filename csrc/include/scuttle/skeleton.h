@@ -35,7 +35,8 @@ typedef enum sc_axis {
     SC_AXIS_NEG_Z
 } sc_axis;
 
-/** How a file's axes map onto the core's: file_up becomes +Z, file_forward becomes +Y, right-handed. */
+/** How a file's axes map onto the core's: file_up becomes +Z, file_forward becomes +Y,
+ * right-handed. */
 typedef struct sc_axis_def {
     sc_axis file_up;      /* OGRE convention: +Y */
     sc_axis file_forward; /* OGRE convention: -Z */
@@ -56,11 +57,13 @@ sc_status sc_skeleton_parse_xml(const char *data, size_t size, const char *sourc
                                 const sc_axis_def *axes, sc_skeleton **out, char *err,
                                 size_t err_len);
 
-/** Writes a skeleton as OGRE XML (converted back to the file convention), readable by OgreXMLConverter. */
+/** Writes a skeleton as OGRE XML (converted back to the file convention), readable by
+ * OgreXMLConverter. */
 sc_status sc_skeleton_save_xml(const sc_skeleton *skeleton, const char *path,
                                const sc_axis_def *axes, char *err, size_t err_len);
 
-/** Builds a skeleton from arrays (Z up): names[n], parents[n] (-1 root), positions[3n], rotations[4n] wxyz. */
+/** Builds a skeleton from arrays (Z up): names[n], parents[n] (-1 root), positions[3n],
+ * rotations[4n] wxyz. */
 sc_status sc_skeleton_from_arrays(int bone_count, const char *const *names, const int *parents,
                                   const double *positions, const double *rotations,
                                   sc_skeleton **out, char *err, size_t err_len);

@@ -18,11 +18,12 @@ typedef enum sc_stride_shape {
 /** Largest number of cubic segments in a spliced path. */
 #define SC_STRIDE_MAX_SEGMENTS 4
 
-/** A stride path in unit coordinates: x along the step (1 = the step's length), y up (1 = its height). */
+/** A stride path in unit coordinates: x along the step (1 = the step's length), y up (1 = its
+ * height). */
 typedef struct sc_stride_path {
     sc_stride_shape shape;
-    int segment_count;                                /* Bezier kinds only */
-    double control[SC_STRIDE_MAX_SEGMENTS][4][2];     /* Bezier kinds: control points (x, y) */
+    int segment_count;                            /* Bezier kinds only */
+    double control[SC_STRIDE_MAX_SEGMENTS][4][2]; /* Bezier kinds: control points (x, y) */
 } sc_stride_path;
 
 /** Returns the ellipse path of paper Fig. 3. */

@@ -28,7 +28,8 @@ sc_status sc_world_create(const sc_world_def *def, sc_world **out, char *err, si
 /** Frees a world and all its creatures (the models stay the caller's). NULL is allowed. */
 void sc_world_free(sc_world *world);
 
-/** Adds a static triangle mesh: positions[3*vertex_count] world space, triangles[3*triangle_count]. */
+/** Adds a static triangle mesh: positions[3*vertex_count] world space, triangles[3*triangle_count].
+ */
 sc_status sc_world_add_mesh(sc_world *world, const double *positions, int vertex_count,
                             const int32_t *triangles, int triangle_count, char *err,
                             size_t err_len);
@@ -45,7 +46,8 @@ typedef struct sc_creature_def {
     uint64_t seed;      /* seed of the creature's random choices */
 } sc_creature_def;
 
-/** Returns the default creature definition (origin, surface normal up, heading 0, scale 1, seed 1). */
+/** Returns the default creature definition (origin, surface normal up, heading 0, scale 1, seed 1).
+ */
 sc_creature_def sc_default_creature_def(void);
 
 /** Adds a creature of model standing on the surface nearest def->position; *out_id is its index. */
@@ -92,15 +94,15 @@ enum {
 
 /** Caller-owned output arrays for one creature; NULL arrays are skipped. */
 typedef struct sc_creature_output {
-    double root_position[3];  /* world position of the root bone */
-    double root_rotation[4];  /* world rotation of the root bone, wxyz */
-    double *bone_rotations;   /* [4 * bone_count] local rotation relative to rest, wxyz */
-    int32_t *leg_states;      /* [leg_count] sc_leg_state */
-    int32_t *leg_flags;       /* [leg_count] SC_FLAG_* bits */
-    double *targets;          /* [3 * leg_count] target node centres, world */
-    double *contacts;         /* [3 * leg_count] last contact point of each foot, world */
-    double *contact_normals;  /* [3 * leg_count] surface normal at that contact, world */
-    double *phases;           /* [leg_count] stride phase: now if swinging, at the strike if anchored */
+    double root_position[3]; /* world position of the root bone */
+    double root_rotation[4]; /* world rotation of the root bone, wxyz */
+    double *bone_rotations;  /* [4 * bone_count] local rotation relative to rest, wxyz */
+    int32_t *leg_states;     /* [leg_count] sc_leg_state */
+    int32_t *leg_flags;      /* [leg_count] SC_FLAG_* bits */
+    double *targets;         /* [3 * leg_count] target node centres, world */
+    double *contacts;        /* [3 * leg_count] last contact point of each foot, world */
+    double *contact_normals; /* [3 * leg_count] surface normal at that contact, world */
+    double *phases; /* [leg_count] stride phase: now if swinging, at the strike if anchored */
 } sc_creature_output;
 
 /** Copies a creature's current pose and leg states into caller-provided arrays. */
@@ -108,11 +110,11 @@ sc_status sc_world_read_creature(const sc_world *world, int id, sc_creature_outp
 
 /** Body state of a creature, for tests and tools. */
 typedef struct sc_body_state {
-    sc_vec3 position;  /* body frame origin, world */
-    sc_quat rotation;  /* body frame (x forward, y left, z up) in world */
-    sc_vec3 velocity;  /* m/s */
-    double elevation;  /* current height over the anchored feet's plane, metres */
-    int anchored;      /* legs in stance */
+    sc_vec3 position; /* body frame origin, world */
+    sc_quat rotation; /* body frame (x forward, y left, z up) in world */
+    sc_vec3 velocity; /* m/s */
+    double elevation; /* current height over the anchored feet's plane, metres */
+    int anchored;     /* legs in stance */
 } sc_body_state;
 
 /** Fills *out with the creature's body state. */
