@@ -12,6 +12,7 @@ from helpers import add_goal_empty, bake, build_scene, import_rig, measure
 
 FRAMES = (1, 600)        # 10 s at 60 fps
 ARRIVE = 0.02            # metres
+SCENES = ("flat", "flat_turn", "stairs")
 
 
 @pytest.fixture(scope="module")
@@ -24,13 +25,16 @@ def takes():
     except extension.ExtensionMissing as exc:
         pytest.fail(str(exc))
     results = {}
-    for name in ("flat", "stairs"):
+    for name in SCENES:
         bpy.ops.wm.read_homefile(use_empty=True)
-        geometry, collection = build_scene(name)
+        geometry, collection = build_scene(name.split("_")[0])
         armature = import_rig("huntsman")
         goal = add_goal_empty(geometry.goal)
+        # facing the goal, as in the core's scenario test; "flat_turn" starts facing the rig's
+        # own forward (+Y), a quarter turn away from the goal
+        heading = {} if name == "flat_turn" else {"use_heading": True, "heading": 0.0}
         bake(armature, FRAMES, seed=3, goal=goal.name, environment=collection,
-             arrive_radius=ARRIVE, steering="GOAL")
+             arrive_radius=ARRIVE, steering="GOAL", **heading)
         samples = measure(armature, FRAMES)
         elev = armature.scuttle.init_elev * armature.scale[0]
         results[name] = (geometry, samples, samples.quality(), elev)
@@ -38,7 +42,7 @@ def takes():
     return results
 
 
-@pytest.mark.parametrize("scene", ["flat", "stairs"])
+@pytest.mark.parametrize("scene", SCENES)
 def test_planted_feet_do_not_slide(takes, scene):
     _, samples, q, _ = takes[scene]
     assert min(q.runs_per_leg) >= 3, f"every foot plants repeatedly: {q.runs_per_leg}"
@@ -48,7 +52,7 @@ def test_planted_feet_do_not_slide(takes, scene):
         f"{q.max_slide_fraction * 100:.2f} % of its leg")
 
 
-@pytest.mark.parametrize("scene", ["flat", "stairs"])
+@pytest.mark.parametrize("scene", SCENES)
 def test_no_leg_goes_below_the_surface(takes, scene):
     _, samples, q, _ = takes[scene]
     assert q.max_depth_fraction < 0.01, (
@@ -56,7 +60,7 @@ def test_no_leg_goes_below_the_surface(takes, scene):
         f"{q.max_depth_fraction * 100:.2f} % of a leg")
 
 
-@pytest.mark.parametrize("scene", ["flat", "stairs"])
+@pytest.mark.parametrize("scene", SCENES)
 def test_half_the_feet_are_planted_every_frame(takes, scene):
     _, samples, q, _ = takes[scene]
     legs = samples.feet.shape[1]
@@ -66,7 +70,7 @@ def test_half_the_feet_are_planted_every_frame(takes, scene):
     assert np.max(q.contact_offset) < 0.01 * np.min(q.leg_lengths), "feet reach the surface"
 
 
-@pytest.mark.parametrize("scene", ["flat", "stairs"])
+@pytest.mark.parametrize("scene", SCENES)
 def test_body_follows_the_surface(takes, scene):
     geometry, samples, q, elev = takes[scene]
     clearance = samples.root_clearance
@@ -75,7 +79,7 @@ def test_body_follows_the_surface(takes, scene):
         f"{scene}: the body left the surface ({clearance.max() * 1000:.1f} mm, "
         f"elevation {elev * 1000:.1f} mm)")
     tilt = np.degrees(np.arccos(np.clip(samples.root_up[:, 2], -1, 1)))
-    if scene == "flat":
+    if scene.startswith("flat"):
         assert tilt.max() < 5.0, f"flat: the body tilts {tilt.max():.1f} degrees"
         assert np.all(np.abs(samples.root_height - elev) < 0.5 * elev)
     else:
@@ -91,7 +95,7 @@ def test_body_follows_the_surface(takes, scene):
         assert samples.root[-1, 2] > top, "the body ends on the top landing"
 
 
-@pytest.mark.parametrize("scene", ["flat", "stairs"])
+@pytest.mark.parametrize("scene", SCENES)
 def test_goal_is_reached(takes, scene):
     geometry, samples, q, elev = takes[scene]
     distance = np.linalg.norm(samples.root - np.asarray(geometry.goal), axis=1)

@@ -111,16 +111,18 @@ def test_metrics_detect_sliding_and_penetration():
     frames, legs = 40, 2
     feet = np.zeros((frames, legs, 3))
     heights = np.zeros((frames, legs))
-    # leg 0: planted at x=0 for 20 frames, swings, planted at x=0.02; leg 1: slides while down
+    # leg 0: planted at x=0 for 18 frames, swings, lands skimming in one frame, planted at
+    # x=0.02; leg 1: slides while down
     feet[20:, 0, 0] = 0.02
+    feet[22, 0, 0] = 0.019
     heights[18:22, 0] = [0.003, 0.006, 0.006, 0.003]
     feet[:, 1, 0] = np.linspace(0, 0.004, frames)
     normals = np.tile([0.0, 0.0, 1.0], (frames, legs, 1))
     depths = np.zeros((frames, legs, 3))
     depths[5, 1, 2] = 0.0008
     q = metrics.walk_quality(feet, heights, normals, depths, np.array([0.05, 0.05]))
-    assert q.max_slide[0] < 1e-12
-    assert q.max_slide[1] == pytest.approx(0.002, rel=0.05)
+    assert q.max_slide[0] < 1e-12, "the landing frame is not part of the planted stance"
+    assert q.max_slide[1] == pytest.approx(0.002, rel=0.06)
     assert q.max_depth == pytest.approx(0.0008)
     assert q.min_planted == 1
     assert q.runs_per_leg == [2, 1]

@@ -64,8 +64,10 @@ def contact_mask(heights: np.ndarray, leg_lengths: np.ndarray,
 def tangential_slide(feet: np.ndarray, normals: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, list[int]]:
     """Per leg, the largest drift of a planted foot along the surface within one contact run.
 
-    Drift is measured from the foot's position at the middle of its run, with the component along
-    the run's mean surface normal removed.
+    A foot is planted on the frames of a contact run whose neighbours are in contact too: the
+    run's first frame is the landing (the foot is still arriving) and its last the lift-off, so
+    drift is measured over the run without them, from the foot's position at the middle of the
+    run, with the component along the run's mean surface normal removed.
     """
     feet = np.asarray(feet, dtype=np.float64)
     normals = np.asarray(normals, dtype=np.float64)
@@ -76,10 +78,15 @@ def tangential_slide(feet: np.ndarray, normals: np.ndarray, mask: np.ndarray) ->
         leg_runs = [r for r in runs(mask[:, leg]) if r[1] > r[0]]
         counts.append(len(leg_runs))
         for first, last in leg_runs:
-            pts = feet[first:last + 1, leg]
-            n = normals[first:last + 1, leg].mean(axis=0)
+            # interior frames only (see above); a run that starts or ends the take keeps its end
+            a = first + 1 if first > 0 else first
+            b = last - 1 if last < len(feet) - 1 else last
+            if b <= a:
+                continue
+            pts = feet[a:b + 1, leg]
+            n = normals[a:b + 1, leg].mean(axis=0)
             n /= max(np.linalg.norm(n), 1e-12)
-            centre = pts[(last - first) // 2]
+            centre = pts[(b - a) // 2]
             d = pts - centre
             d -= np.outer(d @ n, n)
             worst[leg] = max(worst[leg], float(np.linalg.norm(d, axis=1).max()))
