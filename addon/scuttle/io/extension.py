@@ -10,7 +10,7 @@ _module: ModuleType | None = None
 
 
 class ExtensionMissing(RuntimeError):
-    """Raised when the compiled extension cannot be imported (not built, or built for another Python)."""
+    """The compiled extension cannot be imported (not built, or built for another Python)."""
 
 
 def addon_dir() -> str:

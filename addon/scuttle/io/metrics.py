@@ -61,7 +61,8 @@ def contact_mask(heights: np.ndarray, leg_lengths: np.ndarray,
     return np.abs(h - offsets) <= tolerance, offsets
 
 
-def tangential_slide(feet: np.ndarray, normals: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, list[int]]:
+def tangential_slide(feet: np.ndarray, normals: np.ndarray,
+                     mask: np.ndarray) -> tuple[np.ndarray, list[int]]:
     """Per leg, the largest drift of a planted foot along the surface within one contact run.
 
     A foot is planted on the frames of a contact run whose neighbours are in contact too: the

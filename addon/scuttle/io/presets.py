@@ -99,7 +99,7 @@ def check_name(name: str) -> None:
 
 
 def save(data: dict[str, Any], name: str, user_dir: str, overwrite: bool = True) -> str:
-    """Validates ``data`` with the core and writes it as ``user_dir/NAME.json``; returns the path."""
+    """Validates ``data`` with the core and writes ``user_dir/NAME.json``; returns its path."""
     check_name(name)
     data = dict(data)
     try:
@@ -131,7 +131,7 @@ def dumps(data: dict[str, Any]) -> str:
 
 
 def rig_search_dirs() -> list[str]:
-    """Folders searched for rigs by name: bundled ``scuttle/rigs`` and the repository's ``rigs/``."""
+    """Folders searched for rigs by name: bundled ``scuttle/rigs``, the repository's ``rigs/``."""
     out = []
     for path in (os.path.join(os.path.realpath(addon_dir()), "rigs"),
                  os.path.join(repository_root(), "rigs")):

@@ -145,7 +145,8 @@ def ground_around(name: str, lo: tuple[float, float], hi: tuple[float, float],
         positions.append(piece.positions)
         triangles.append(piece.triangles + base)
         base += len(piece.positions)
-    return weld(MeshData(name, np.concatenate(positions), np.concatenate(triangles).astype(np.int32)))
+    merged = MeshData(name, np.concatenate(positions), np.concatenate(triangles).astype(np.int32))
+    return weld(merged)
 
 
 def flat_scene() -> SceneGeometry:
