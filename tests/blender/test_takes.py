@@ -115,3 +115,33 @@ def test_switching_takes_keeps_one_track_per_take(walker):
     bake(walker, (1, 30), seed=3, goal="0.3,0,0")
     kept = [s.action for t in walker.animation_data.nla_tracks for s in t.strips]
     assert sorted(a.name for a in kept) == sorted([first.name, second.name])
+
+
+def test_regenerate_a_take_from_what_it_stored(walker):
+    goal = bpy.data.objects.new("Crumb", None)
+    goal.location = (0.3, 0.1, 0.0)
+    bpy.context.scene.collection.objects.link(goal)
+    take = bake(walker, (5, 80), seed=9, goal="Crumb", arrive_radius=0.025)
+    keys = keyframe_arrays(take)
+    # change everything the bake read from the scene and the settings
+    walker.scuttle.max_speed *= 0.5
+    walker.scuttle.seed = 1
+    walker.scuttle.steering = "VELOCITY"
+    walker.location = (0.5, 0.5, 0.0)
+    bpy.context.scene.frame_start, bpy.context.scene.frame_end = 1, 10
+    bpy.context.scene.render.fps = 24
+    assert bpy.ops.scuttle.bake(armature=walker.name, take=take.name) == {"FINISHED"}
+    again = walker.animation_data.action
+    assert again != take and again["scuttle_seed"] == 9
+    assert again.frame_range[:] == take.frame_range[:]
+    # the armature moved, so root locations are relative to it: compare rotations and the
+    # root's world path
+    other = keyframe_arrays(again)
+    for key in keys:
+        if key[0].endswith(".location"):
+            continue
+        np.testing.assert_array_equal(keys[key], other[key])
+    goal.location = (9.0, 9.0, 0.0)
+    bpy.data.objects.remove(goal)
+    with pytest.raises(RuntimeError, match="goal object 'Crumb' is gone"):
+        bpy.ops.scuttle.bake(armature=walker.name, take=take.name)

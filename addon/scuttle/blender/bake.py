@@ -329,12 +329,58 @@ def prepare(context: bpy.types.Context, armature: bpy.types.Object,
         "seed": seed, "fps": fps, "frame_start": int(start), "frame_end": int(end),
         "scale": scale, "start": [float(v) for v in start_point], "heading": heading,
         "environment": env.label, "triangles": env.triangle_count, "steering": steer,
+        "environment_collection": collection.name if collection is not None else None,
         "leg_detection": creature.model.leg_detection, "substeps": int(options.substeps),
         "scuttle_version": core.__version__,
     }
     return Prepared(core, armature, creature, env, world, cid, int(start), int(end), fps, seed,
                     scale, tuple(float(v) for v in start_point), heading, steer, goals, follower,
                     meta)
+
+
+def options_from_take(action: bpy.types.Action) -> BakeOptions:
+    """The options that regenerate a take exactly: its attributes, seed, steering, frame range,
+    fps, start, heading, environment and substeps, as stored on its action by write_take."""
+    if "scuttle_attributes" not in action or "scuttle_settings" not in action:
+        raise BakeError(f"action '{action.name}' is not a Scuttle take")
+    try:
+        data = json.loads(action["scuttle_attributes"])
+        steer = json.loads(action["scuttle_steering"])
+        settings = json.loads(action["scuttle_settings"])
+    except (KeyError, ValueError) as exc:
+        raise BakeError(f"take '{action.name}': stored settings are unreadable ({exc})") from None
+    options = BakeOptions(attributes=data, attributes_source=f"take '{action.name}'",
+                          seed=int(action["scuttle_seed"]), fps=float(settings["fps"]),
+                          frame_start=int(settings["frame_start"]),
+                          frame_end=int(settings["frame_end"]),
+                          start=tuple(settings["start"]), heading=float(settings["heading"]),
+                          substeps=int(settings.get("substeps", 4)),
+                          use_environment_setting=False)
+    name = settings.get("environment_collection")
+    if name:
+        options.environment = bpy.data.collections.get(name)
+        if options.environment is None:
+            raise BakeError(f"take '{action.name}': environment collection '{name}' is gone")
+    mode = steer.get("mode", "IDLE")
+    options.steering = mode
+    options.speed = float(steer.get("speed", 0.0))
+    if "arrive_radius" in steer:
+        options.arrive_radius = float(steer["arrive_radius"])
+    if mode == "GOAL":
+        if "goal_object" in steer:
+            options.goal_object = bpy.data.objects.get(steer["goal_object"])
+            if options.goal_object is None:
+                raise BakeError(f"take '{action.name}': goal object '{steer['goal_object']}' "
+                                "is gone")
+        else:
+            options.goal_point = tuple(steer["goal"])
+    elif mode == "PATH":
+        options.path = bpy.data.objects.get(steer["path"])
+        if options.path is None:
+            raise BakeError(f"take '{action.name}': path '{steer['path']}' is gone")
+    elif mode == "VELOCITY":
+        options.speed = float(steer.get("speed", 0.0))
+    return options
 
 
 def _read_row(world, cid: int, outputs: dict, row: int) -> None:
@@ -460,8 +506,9 @@ def write_take(context: bpy.types.Context, prepared: Prepared, sim: Simulation) 
     action["scuttle_steering"] = json.dumps(prepared.steering, sort_keys=True)
     action["scuttle_settings"] = json.dumps(
         {k: prepared.meta[k] for k in ("fps", "frame_start", "frame_end", "scale", "start",
-                                       "heading", "environment", "substeps", "leg_detection",
-                                       "scuttle_version")}, sort_keys=True)
+                                       "heading", "environment", "environment_collection",
+                                       "substeps", "leg_detection", "scuttle_version")},
+        sort_keys=True)
     action["scuttle_leg_mapping"] = json.dumps(
         {n: creature.names[b[0]] for n, b in zip(creature.leg_names, creature.leg_bones)},
         sort_keys=True)

@@ -188,6 +188,8 @@ class SCUTTLE_OT_bake(bpy.types.Operator):
                       description="Seed for this bake (-1: the armature's setting)")
     report_path: StringProperty(name="Report", subtype="FILE_PATH",
                                 description="Write a JSON report of the bake here (optional)")
+    take: StringProperty(name="Regenerate Take", description="Action of an earlier take: bake "
+                         "again with exactly its stored attributes, seed, steering and frames")
 
     @classmethod
     def poll(cls, context):
@@ -200,6 +202,11 @@ class SCUTTLE_OT_bake(bpy.types.Operator):
         try:
             obj = _resolve_armature(context, self.armature)
             options = bake_mod.BakeOptions()
+            if self.take:
+                action = bpy.data.actions.get(self.take)
+                if action is None:
+                    raise ValueError(f"no action named '{self.take}'")
+                options = bake_mod.options_from_take(action)
             if self.preset:
                 options.attributes = presets.load(presets.find(self.preset, user_preset_dir()))
                 options.attributes_source = f"preset {self.preset}"

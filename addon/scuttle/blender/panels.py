@@ -204,6 +204,8 @@ class SCUTTLE_PT_bake(_ScuttlePanel, bpy.types.Panel):
                 icon = "RADIOBUT_ON" if action == active else "RADIOBUT_OFF"
                 op = row.operator("scuttle.use_take", text=action.name, icon=icon)
                 op.action = action.name
+                op = row.operator("scuttle.bake", text="", icon="FILE_REFRESH")
+                op.take = action.name
 
 
 CLASSES = (SCUTTLE_MT_presets, SCUTTLE_UL_legs, SCUTTLE_PT_main, SCUTTLE_PT_attributes,
