@@ -76,6 +76,8 @@ def _parser() -> argparse.ArgumentParser:
     bake.add_argument("--substeps", type=int, default=4, help="physics substeps per frame")
     bake.add_argument("--out", help="PATH.blend to save (default: the opened .blend)")
     bake.add_argument("--report", help="PATH.json: per frame and leg, state, target and contact")
+    bake.add_argument("--take", help="regenerate this earlier take (action name) exactly from the "
+                      "attributes, seed, steering and frames stored on it")
 
     imp = sub.add_parser("import-skeleton", help="import a .skeleton.xml as armature + skin")
     imp.add_argument("rig", nargs="?", help="PATH.skeleton.xml")
@@ -268,6 +270,8 @@ def cmd_bake(args) -> int:
             attributes = presets.load(presets.find(args.preset, user_preset_dir()))
         except presets.PresetError as exc:
             raise CliError(str(exc)) from None
+    if args.take:
+        return _bake_take(args, out, report)
     if args.rig and args.armature:
         raise CliError("give either --rig or --armature, not both")
     if args.goal and args.path:
@@ -353,6 +357,40 @@ def cmd_bake(args) -> int:
     where = f" -> {out}" if out else " (not saved: no --out and no .blend opened)"
     print(f"scuttle: baked '{action.name}': frames {prepared.frame_start}-{prepared.frame_end}, "
           f"{per_frame:.3f} ms per frame{where}", flush=True)
+    return 0
+
+
+def _bake_take(args, out, report) -> int:
+    # regenerate a take: everything comes from the action, only outputs from the command line
+    import bpy
+
+    from scuttle.blender import bake as bake_mod
+
+    others = [o for o in ("rig", "preset", "scene", "environment", "start", "heading", "goal",
+                          "path", "speed", "arrive_radius", "frames", "fps", "seed", "scale")
+              if getattr(args, o) is not None]
+    if others:
+        raise CliError(f"--take regenerates a take as it was; drop --{others[0].replace('_', '-')}")
+    action = bpy.data.actions.get(args.take)
+    if action is None:
+        raise CliError(f"no action named '{args.take}' in the file")
+    armature = _find_armature(args.armature or action.get("scuttle_armature"))
+    try:
+        options = bake_mod.options_from_take(action)
+        prepared = bake_mod.prepare(bpy.context, armature, options)
+        sim = bake_mod.simulate(prepared, bake_mod.console_progress(f"scuttle: baking {armature.name}"))
+        new = bake_mod.write_take(bpy.context, prepared, sim)
+    except bake_mod.BakeError as exc:
+        raise CliError(str(exc)) from None
+    if out is not None:
+        _save_blend(out)
+    if report is not None:
+        try:
+            bake_mod.write_report_file(report, prepared, sim, new.name)
+        except bake_mod.BakeError as exc:
+            raise CliError(str(exc)) from None
+    print(f"scuttle: regenerated '{action.name}' as '{new.name}'" + (f" -> {out}" if out else ""),
+          flush=True)
     return 0
 
 

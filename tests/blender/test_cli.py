@@ -117,3 +117,24 @@ def test_bake_along_a_curve_from_the_command_line(empty, tmp_path):
     bad = run_cli("bake", "--armature", "huntsman", "--path", "Ground", "--frames", "1-10",
                   "--out", out + "2.blend", blend=path)
     assert bad.returncode != 0 and "is not a curve object" in error_lines(bad)[0]
+
+
+def test_regenerate_a_take_headless(empty, tmp_path):
+    first = str(tmp_path / "first.blend")
+    result = run_cli("bake", "--rig", "huntsman", "--scene", "flat", "--frames", "1-40",
+                     "--seed", "4", "--goal", "0.3,0.1,0", "--out", first)
+    assert result.returncode == 0, result.stderr[-3000:]
+    second = str(tmp_path / "second.blend")
+    result = run_cli("bake", "--take", "Take 1 · huntsman · seed 4", "--out", second, blend=first)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "regenerated 'Take 1 · huntsman · seed 4' as 'Take 2 · huntsman · seed 4'" in result.stdout
+    bpy.ops.wm.open_mainfile(filepath=second)
+    from helpers import keyframe_arrays
+
+    a = keyframe_arrays(bpy.data.actions["Take 1 · huntsman · seed 4"])
+    b = keyframe_arrays(bpy.data.actions["Take 2 · huntsman · seed 4"])
+    assert a.keys() == b.keys()
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key])
+    bad = run_cli("bake", "--take", "Take 1 · huntsman · seed 4", "--seed", "5", blend=first)
+    assert bad.returncode != 0 and "drop --seed" in error_lines(bad)[0]
