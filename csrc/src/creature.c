@@ -21,6 +21,8 @@
 #define WHISKER_SHARE 1.5
 /* ... and resist extension past this share of their reach */
 #define RESIST_SHARE 0.85
+/* the body looks this far ahead (seconds at scale 1) for a surface it is about to meet */
+#define LOOKAHEAD 0.1
 /* push regulator: time constant (s at scale 1) of the velocity tracking */
 #define PUSH_TAU 0.12
 /* a leg is stretched past this share of its reach (limb integrity) */
@@ -529,6 +531,17 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         double into = v3_dot(push_velocity, dir);
         if (into < 0)
             push_velocity = v3_madd(push_velocity, dir, -into);
+    }
+    /* and approaches a surface ahead no faster than it can settle initElev from it */
+    double speed_now = v3_len(velocity), t;
+    sc_vec3 ahead_normal;
+    if (speed_now > 1e-6 &&
+        sc_query_raycast(env->query, position, v3_scale(velocity, 1.0 / speed_now),
+                         target + speed_now * LOOKAHEAD * c->time_scale, &t, &ahead_normal)) {
+        double allowed = fmax(0.0, t - target) / (LOOKAHEAD * c->time_scale);
+        double into = -v3_dot(push_velocity, ahead_normal);
+        if (into > allowed)
+            push_velocity = v3_madd(push_velocity, ahead_normal, into - allowed);
     }
     if (felt) {
         force = v3_scale(force, 1.0 / felt);
