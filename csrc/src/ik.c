@@ -1,5 +1,6 @@
 /* Leg inverse kinematics: weighted damped least squares over hinge joints, with limits. */
 #include <math.h>
+#include <string.h>
 
 #include "error.h"
 #include "model_internal.h"
@@ -126,6 +127,23 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
                     best_bend = bend;
                 for (int j = 0; j < n; j++)
                     angles[j] = fresh[j];
+            }
+        }
+    }
+    /* a target out of reach never drags the foot into its surface: the foot settles on the
+       surface nearest to where it got */
+    if (def->use_floor && result.error > tolerance) {
+        sc_vec3 end = chain_pose(leg, *parent_position, *parent_rotation, scale, angles, NULL, NULL);
+        double below = -v3_dot(v3_sub(end, def->floor_point), def->floor_normal);
+        if (below > tolerance) {
+            double settled[SC_MAX_LEG_JOINTS];
+            memcpy(settled, angles, sizeof settled);
+            sc_vec3 onto = v3_madd(end, def->floor_normal, below);
+            solve_from(leg, *parent_position, *parent_rotation, scale, onto, def, settled);
+            sc_vec3 now = chain_pose(leg, *parent_position, *parent_rotation, scale, settled, NULL, NULL);
+            if (-v3_dot(v3_sub(now, def->floor_point), def->floor_normal) < below) {
+                memcpy(angles, settled, sizeof settled);
+                result.error = v3_dist(now, *target);
             }
         }
     }
