@@ -82,7 +82,8 @@ sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creat
     if (!(def->scale > 0) || !isfinite(def->scale))
         return sc_fail(SC_ERR_INVALID, err, err_len, "creature scale must be > 0");
     if (!v3_finite(def->position) || !v3_finite(def->up) || !isfinite(def->heading_deg))
-        return sc_fail(SC_ERR_INVALID, err, err_len, "creature position and heading must be finite");
+        return sc_fail(SC_ERR_INVALID, err, err_len,
+                       "creature position and heading must be finite");
     c->model = model;
     c->scale = def->scale;
     c->time_scale = sqrt(def->scale);
@@ -131,8 +132,8 @@ sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creat
     /* feet: each on the surface below its rest place, or searching */
     for (int i = 0; i < model->leg_count; i++) {
         sc_leg_sim *sim = &c->legs[i];
-        sc_vec3 rest = v3_add(position, quat_rotate(rotation, v3_scale(model->legs[i].rest_foot_body,
-                                                                      c->scale)));
+        sc_vec3 rest = v3_add(
+            position, quat_rotate(rotation, v3_scale(model->legs[i].rest_foot_body, c->scale)));
         double length = model->legs[i].info.length * c->scale;
         sim->body = sc_physics_add_sphere_body(env->physics, 0.01 * c->mass, c->foot_radius, rest);
         if (c->body < 0 || sim->body < 0) {
@@ -192,7 +193,8 @@ static void leg_parent(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
     sc_quat root_inverse = quat_conj(m->rest_world_rot[m->root]);
     /* the coxa's parent: a body bone, rigid relative to the root */
     int parent = m->legs[leg].parent_bone;
-    sc_vec3 rel = quat_rotate(root_inverse, v3_sub(m->rest_world_pos[parent], m->rest_world_pos[m->root]));
+    sc_vec3 rel =
+        quat_rotate(root_inverse, v3_sub(m->rest_world_pos[parent], m->rest_world_pos[m->root]));
     *parent_pos = v3_add(position, quat_rotate(root_rotation, v3_scale(rel, c->scale)));
     *parent_rot = quat_mul(root_rotation, quat_mul(root_inverse, m->rest_world_rot[parent]));
 }
@@ -212,7 +214,8 @@ static int leg_reaches(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
     double angles[SC_MAX_LEG_JOINTS];
     memcpy(angles, c->legs[leg].angles, sizeof angles);
     sc_ik_result result;
-    sc_ik_solve_leg(c->model, leg, &parent_pos, &parent_rot, c->scale, &point, &def, angles, &result);
+    sc_ik_solve_leg(c->model, leg, &parent_pos, &parent_rot, c->scale, &point, &def, angles,
+                    &result);
     return result.error <= UNREACHABLE_SHARE * c->model->legs[leg].info.length * c->scale;
 }
 
@@ -224,7 +227,8 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
 {
     sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
     sc_vec3 forward = quat_rotate(rotation, v3(1, 0, 0));
-    sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(c->model->legs[leg].coxa_body, c->scale)));
+    sc_vec3 coxa =
+        v3_add(position, quat_rotate(rotation, v3_scale(c->model->legs[leg].coxa_body, c->scale)));
     double reach = c->model->legs[leg].reach * c->scale;
     sc_vec3 from[6], dir[6];
     double length[6];
@@ -269,8 +273,8 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
            the leg came from, as far as the leg reaches */
         double rest = k == reach_ray ? distance - t : 0;
         sc_vec3 climb = v3_norm(v3_reject(up, n));
-        for (int halve = 0; halve < 3 && v3_dot(n, up) < 0.7 && rest > 0.1 * reach &&
-                            v3_len(climb) > 0.5;
+        for (int halve = 0;
+             halve < 3 && v3_dot(n, up) < 0.7 && rest > 0.1 * reach && v3_len(climb) > 0.5;
              halve++, rest *= 0.5) {
             sc_vec3 probe = v3_madd(v3_madd(hit, climb, rest), n, 0.25 * reach);
             double s;
@@ -311,8 +315,8 @@ static int path_blocked(const sc_creature *c, const sc_creature_env *env, const 
         sc_vec3 d = v3_sub(b, a);
         double l = v3_len(d);
         double t;
-        if (l > 1e-12 && sc_query_raycast(env->query, a, v3_scale(d, 1.0 / l), l + c->foot_radius,
-                                          &t, NULL))
+        if (l > 1e-12 &&
+            sc_query_raycast(env->query, a, v3_scale(d, 1.0 / l), l + c->foot_radius, &t, NULL))
             return 1;
         a = b;
     }
@@ -327,7 +331,8 @@ static void plan_bezier(sc_creature *c, const sc_creature_env *env, sc_leg_sim *
     sc_vec3 goal = v3_madd(hold, hold_normal, c->foot_radius);
     sc_vec3 span = v3_sub(goal, sim->origin);
     double length = v3_len(span);
-    sc_vec3 d = v3_norm_or(span, quat_rotate(sc_physics_rotation(env->physics, c->body), v3(1, 0, 0)));
+    sc_vec3 d =
+        v3_norm_or(span, quat_rotate(sc_physics_rotation(env->physics, c->body), v3(1, 0, 0)));
     sc_vec3 lift = v3_norm_or(v3_reject(v3_add(v3_add(sim->normal, hold_normal), up), d), up);
     if (length < 1e-9)
         length = 1e-9;
@@ -398,8 +403,10 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
         landing = v3_madd(coxa, v3_norm(out), RESIST_SHARE * reach);
     sc_vec3 hold = landing, hold_normal = up;
     int found = find_foothold(c, env, leg, body_then, rotation, landing, &hold, &hold_normal);
-    sc_vec3 step = v3_reject(v3_sub(v3_madd(found ? hold : landing, up, c->foot_radius), origin), up);
-    double rise = found ? v3_dot(v3_sub(v3_madd(hold, hold_normal, c->foot_radius), origin), up) : 0;
+    sc_vec3 step =
+        v3_reject(v3_sub(v3_madd(found ? hold : landing, up, c->foot_radius), origin), up);
+    double rise =
+        found ? v3_dot(v3_sub(v3_madd(hold, hold_normal, c->foot_radius), origin), up) : 0;
     int even = !found || (v3_dot(hold_normal, up) > 0.94 && fabs(rise) < 0.5 * height);
     double length = v3_len(step);
     sim->direction = v3_norm_or(step, forward);
@@ -455,7 +462,8 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         double after = before + dt / cycle;
         for (int i = 0; i < n; i++) {
             double offset = c->gait.offset[i];
-            if ((offset > before && offset <= after) || (offset + 1.0 > before && offset + 1.0 <= after))
+            if ((offset > before && offset <= after) ||
+                (offset + 1.0 > before && offset + 1.0 <= after))
                 c->legs[i].pending = 1;
         }
         c->gait_clock = after - floor(after);
@@ -464,7 +472,8 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         sc_leg_sim *sim = &c->legs[i];
         /* stance reflex: stretched legs, and idle legs far from their rest place, step */
         if (sim->state == SC_LEG_STANCE &&
-            ((sim->flags & SC_FLAG_STRETCHED) || (!walking && sc_reflex_stance(c, i, position, rotation))))
+            ((sim->flags & SC_FLAG_STRETCHED) ||
+             (!walking && sc_reflex_stance(c, i, position, rotation))))
             sim->pending = 1;
         /* limb integrity: a foot trailing far behind its rest place counts as stretched */
         if (sim->state == SC_LEG_STANCE && walking && sc_reflex_stance(c, i, position, rotation) &&
@@ -499,11 +508,13 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         sc_vec3 n;
         if (distance > 1e-12) {
             sc_vec3 dir = v3_scale(move, 1.0 / distance);
-            if (sc_query_raycast(env->query, sim->previous, dir, distance + c->foot_radius, &t, &n) &&
+            if (sc_query_raycast(env->query, sim->previous, dir, distance + c->foot_radius, &t,
+                                 &n) &&
                 v3_dot(dir, n) < 0)
                 goal = v3_madd(goal, n, -(distance + c->foot_radius - t) * v3_dot(dir, n));
         }
-        sc_physics_set_velocity(env->physics, sim->body, v3_scale(v3_sub(goal, sim->previous), 1.0 / dt));
+        sc_physics_set_velocity(env->physics, sim->body,
+                                v3_scale(v3_sub(goal, sim->previous), 1.0 / dt));
     }
 
     /* elevation regulator: the body holds initElev from the surface under it, felt by whiskers
@@ -516,10 +527,11 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
     double front = m->hull[7].x * c->scale, back = m->hull[0].x * c->scale;
     int felt = 0;
     for (int k = 0; k < 3; k++) {
-        sc_vec3 whisker = v3_madd(position, quat_rotate(rotation, v3(1, 0, 0)),
-                                  front + (back - front) * k / 2.0);
+        sc_vec3 whisker =
+            v3_madd(position, quat_rotate(rotation, v3(1, 0, 0)), front + (back - front) * k / 2.0);
         sc_vec3 near_point, near_normal;
-        if (!sc_query_nearest(env->query, whisker, WHISKER_SHARE * target, &near_point, &near_normal))
+        if (!sc_query_nearest(env->query, whisker, WHISKER_SHARE * target, &near_point,
+                              &near_normal))
             continue;
         sc_vec3 away = v3_sub(whisker, near_point);
         double gap = v3_len(away);
@@ -569,7 +581,8 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
     for (int i = 0; i < n; i++) {
         if (c->legs[i].state != SC_LEG_STANCE)
             continue;
-        sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
+        sc_vec3 coxa =
+            v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
         /* bounded, so that a leg left far behind cannot fling the body */
         sc_vec3 pull = c->legs[i].shortfall;
         double limit = 0.1 * m->legs[i].info.length * c->scale;
@@ -591,8 +604,9 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
     sc_physics_add_force(env->physics, c->body, force);
 
     /* orientation module torque */
-    sc_physics_add_torque(env->physics, c->body,
-                          sc_orient_torque(c, rotation, omega, sc_physics_inertia(env->physics, c->body)));
+    sc_physics_add_torque(
+        env->physics, c->body,
+        sc_orient_torque(c, rotation, omega, sc_physics_inertia(env->physics, c->body)));
 }
 
 /* the first surface the sphere meets moving from a to b; 1 with the contact and normal */
@@ -639,7 +653,8 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             /* anchoring: the stride ends where the target node strikes a surface (§5.4) */
             sim->elapsed += dt;
             sim->phase = sim->elapsed / sim->duration;
-            sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
+            sc_vec3 coxa =
+                v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
             if (sim->touched) {
                 /* touched early: wait on the surface until the swing has lasted long enough */
                 if (swing_long_enough(sim, env)) {
@@ -656,7 +671,8 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                     sim->touched = 1;
                     sim->touch_point = point;
                     sim->touch_normal = normal;
-                    sc_physics_set_position(env->physics, sim->body, v3_madd(point, normal, c->foot_radius));
+                    sc_physics_set_position(env->physics, sim->body,
+                                            v3_madd(point, normal, c->foot_radius));
                     sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
                 }
             } else if (sim->elapsed >= sim->duration) {
@@ -672,11 +688,13 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                 orient = 1;
             } else if (found < 0) {
                 /* give up: retract toward the rest place with a fresh stride */
-                start_stride(c, env, i, position, rotation, m->attributes.init_duration * c->time_scale);
+                start_stride(c, env, i, position, rotation,
+                             m->attributes.init_duration * c->time_scale);
             }
         }
         /* limb integrity: flag a leg whose foot is nearly out of reach of its coxa */
-        sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
+        sc_vec3 coxa =
+            v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
         double reach = m->legs[i].reach * c->scale;
         double span = v3_dist(coxa, sim->contact);
         if (sim->state == SC_LEG_STANCE &&
@@ -695,7 +713,8 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
         for (int i = 0; i < n; i++) {
             if (c->legs[i].state != SC_LEG_STANCE)
                 continue;
-            sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
+            sc_vec3 coxa =
+                v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
             sc_vec3 span = v3_sub(c->legs[i].contact, coxa);
             double over = v3_len(span) - HOLD_SHARE * m->legs[i].reach * c->scale;
             if (over > 0)
@@ -729,7 +748,8 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
         sc_vec3 target = foot_of(c, env, i, up);
         /* a swinging foot is only asked for what the leg can reach */
         if (c->legs[i].state != SC_LEG_STANCE) {
-            sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(leg->coxa_body, c->scale)));
+            sc_vec3 coxa =
+                v3_add(position, quat_rotate(rotation, v3_scale(leg->coxa_body, c->scale)));
             sc_vec3 out = v3_sub(target, coxa);
             double most = RESIST_SHARE * leg->reach * c->scale;
             if (v3_len(out) > most)
@@ -743,8 +763,8 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
         sc_ik_solve_leg(m, i, &parent_pos, &parent_rot, c->scale, &target, &def, c->legs[i].angles,
                         &result);
         c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
-        c->legs[i].shortfall = v3_sub(target, sc_ik_leg_end(m, i, &parent_pos, &parent_rot, c->scale,
-                                                            c->legs[i].angles));
+        c->legs[i].shortfall = v3_sub(
+            target, sc_ik_leg_end(m, i, &parent_pos, &parent_rot, c->scale, c->legs[i].angles));
         for (int j = 0; j < leg->info.joint_count; j++) {
             sc_quat q = quat_axis_angle(leg->joints[j].axis_bone, c->legs[i].angles[j]);
             double *out = c->bone_rotations + 4 * leg->joints[j].bone;

@@ -68,7 +68,10 @@ static int solve3(const double a[3][3], const double b[3], double x[3])
     return 1;
 }
 
-static double clamp(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
+static double clamp(double v, double lo, double hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
 
 /* deepest joint past the coxa, or the foot, below the floor plane of def, or 0 */
 static double floor_depth(const sc_ik_def *def, const sc_vec3 *joint_pos, sc_vec3 end, int n)
@@ -97,12 +100,14 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
         def = &defaults;
     const sc_model_leg *leg = &model->legs[leg_index];
     int n = leg->info.joint_count;
-    sc_ik_result result = solve_from(leg, *parent_position, *parent_rotation, scale, *target, def, angles);
+    sc_ik_result result =
+        solve_from(leg, *parent_position, *parent_rotation, scale, *target, def, angles);
     /* a warm start can sit in a corner of the limits: try the rest pose and poses bent toward
        the limits; of the starts that reach the target keep the one nearest the rest pose,
        which keeps the knees up as the rig has them */
     double tolerance = def->tolerance * leg->info.length * scale;
-    sc_vec3 coxa = v3_add(*parent_position, quat_rotate(*parent_rotation, v3_scale(leg->offsets[0], scale)));
+    sc_vec3 coxa =
+        v3_add(*parent_position, quat_rotate(*parent_rotation, v3_scale(leg->offsets[0], scale)));
     int within_reach = v3_dist(coxa, *target) < leg->info.length * scale;
     if (result.error > tolerance && within_reach) {
         double best_bend = 1e300;
@@ -116,12 +121,13 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
                 int up = pattern == 0 || (pattern == 2 && j % 2 == 0) || (pattern == 3 && j % 2);
                 fresh[j] = start == 0 ? 0.0 : depth * (up ? joint->upper : joint->lower);
             }
-            sc_ik_result retry = solve_from(leg, *parent_position, *parent_rotation, scale, *target,
-                                            def, fresh);
+            sc_ik_result retry =
+                solve_from(leg, *parent_position, *parent_rotation, scale, *target, def, fresh);
             for (int j = 0; j < n; j++)
                 bend += fresh[j] * fresh[j];
             int reached = retry.error <= tolerance, had = result.error <= tolerance;
-            if ((reached && (!had || bend < best_bend)) || (!reached && !had && retry.error < result.error)) {
+            if ((reached && (!had || bend < best_bend)) ||
+                (!reached && !had && retry.error < result.error)) {
                 result = retry;
                 if (reached)
                     best_bend = bend;
@@ -133,14 +139,16 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
     /* a target out of reach never drags the foot into its surface: the foot settles on the
        surface nearest to where it got */
     if (def->use_floor && result.error > tolerance) {
-        sc_vec3 end = chain_pose(leg, *parent_position, *parent_rotation, scale, angles, NULL, NULL);
+        sc_vec3 end =
+            chain_pose(leg, *parent_position, *parent_rotation, scale, angles, NULL, NULL);
         double below = -v3_dot(v3_sub(end, def->floor_point), def->floor_normal);
         if (below > tolerance) {
             double settled[SC_MAX_LEG_JOINTS];
             memcpy(settled, angles, sizeof settled);
             sc_vec3 onto = v3_madd(end, def->floor_normal, below);
             solve_from(leg, *parent_position, *parent_rotation, scale, onto, def, settled);
-            sc_vec3 now = chain_pose(leg, *parent_position, *parent_rotation, scale, settled, NULL, NULL);
+            sc_vec3 now =
+                chain_pose(leg, *parent_position, *parent_rotation, scale, settled, NULL, NULL);
             if (-v3_dot(v3_sub(now, def->floor_point), def->floor_normal) < below) {
                 memcpy(angles, settled, sizeof settled);
                 result.error = v3_dist(now, *target);
@@ -186,7 +194,8 @@ static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_q
                 inv_weight[j] = 0;
         }
         /* (J W^-1 J^T + lambda^2 I) y = e, then delta = W^-1 J^T y */
-        double a[3][3] = {{lambda * lambda, 0, 0}, {0, lambda * lambda, 0}, {0, 0, lambda * lambda}};
+        double a[3][3] = {
+            {lambda * lambda, 0, 0}, {0, lambda * lambda, 0}, {0, 0, lambda * lambda}};
         for (int j = 0; j < n; j++) {
             double c[3] = {column[j].x, column[j].y, column[j].z};
             for (int r = 0; r < 3; r++)
@@ -251,7 +260,7 @@ static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_q
     result.error = v3_len(error);
     result.iterations = iteration;
     for (int j = 0; j < n; j++)
-        result.at_limit += angles[j] <= leg->joints[j].lower + 1e-9 ||
-                           angles[j] >= leg->joints[j].upper - 1e-9;
+        result.at_limit +=
+            angles[j] <= leg->joints[j].lower + 1e-9 || angles[j] >= leg->joints[j].upper - 1e-9;
     return result;
 }
