@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x0ULL},
-    {"Clang-Debug", 0x0ULL},
+    {"GNU-Release", 0xdb58951d8f65d6d1ULL},
+    {"Clang-Debug", 0xdb58951d8f65d6d1ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
