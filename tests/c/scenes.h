@@ -58,4 +58,21 @@ double test_vec_distance(sc_vec3 a, sc_vec3 b);
 void test_check_same_skeleton(const sc_skeleton *a, const sc_skeleton *b, double tol,
                               const char *what);
 
+/** What the walk scenario measures from the step outputs (root transform + bone rotations). */
+typedef struct walk_metrics {
+    double final_distance; /* body to goal at the end, metres */
+    double worst_slip;     /* largest drift of an anchored foot since it anchored, metres */
+    double worst_depth;    /* deepest leg point below the surface, metres */
+    int fewest_anchored;   /* fewest feet in stance at any frame */
+    int non_finite;        /* frames with a NaN or infinity in the outputs */
+    int reached_frame;     /* first frame within 0.1 m of the goal, or -1 */
+} walk_metrics;
+
+/** Walks model for 10 s at 60 Hz toward goal on flat ground or the staircase, measuring as it goes.
+ */
+walk_metrics test_walk(sc_model *model, int stairs, sc_vec3 goal);
+
+/** Prints the metrics and checks them: goal reached, slip <= 1 mm, depth <= 2 mm, half anchored. */
+void test_check_walk(const char *name, walk_metrics m, int legs);
+
 #endif
