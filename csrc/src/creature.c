@@ -382,7 +382,10 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     sc_vec3 v = c->desired_velocity;
     /* land ahead of the rest place by half a stance, where the body will be at touch-down */
     sc_vec3 body_then = v3_madd(position, v, swing);
-    sc_vec3 rest = v3_add(body_then, quat_rotate(rotation, v3_scale(ml->rest_foot_body, c->scale)));
+    /* ... and turned as far as the body's yaw rate takes it by mid-stance */
+    double yaw_rate = v3_dot(sc_physics_angular_velocity(env->physics, c->body), up);
+    sc_quat turned = quat_mul(quat_axis_angle(up, yaw_rate * (swing + 0.5 * stance)), rotation);
+    sc_vec3 rest = v3_add(body_then, quat_rotate(turned, v3_scale(ml->rest_foot_body, c->scale)));
     sc_vec3 landing = v3_madd(rest, v, 0.5 * stance);
     sc_vec3 origin = sc_physics_position(env->physics, sim->body);
     double jitter = 0.92 + 0.16 * sc_creature_random(c);
@@ -395,14 +398,14 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
 
     /* the stride module picks the path: the ellipse on even ground, a Bezier onto a foothold
        that is higher, lower, tilted or behind an obstacle */
-    sc_vec3 coxa = v3_add(body_then, quat_rotate(rotation, v3_scale(ml->coxa_body, c->scale)));
+    sc_vec3 coxa = v3_add(body_then, quat_rotate(turned, v3_scale(ml->coxa_body, c->scale)));
     double reach = ml->reach * c->scale;
     /* never aim past the comfortable reach of the coxa */
     sc_vec3 out = v3_sub(landing, coxa);
     if (v3_len(out) > RESIST_SHARE * reach)
         landing = v3_madd(coxa, v3_norm(out), RESIST_SHARE * reach);
     sc_vec3 hold = landing, hold_normal = up;
-    int found = find_foothold(c, env, leg, body_then, rotation, landing, &hold, &hold_normal);
+    int found = find_foothold(c, env, leg, body_then, turned, landing, &hold, &hold_normal);
     sc_vec3 step =
         v3_reject(v3_sub(v3_madd(found ? hold : landing, up, c->foot_radius), origin), up);
     double rise =

@@ -6,6 +6,8 @@
 
 /* the largest change of target up one anchoring may ask for, radians */
 #define MAX_TURN (SC_PI / 4)
+/* the largest heading error the yaw torque acts on, radians: bounds the turning rate */
+#define MAX_YAW_PULL 0.3
 
 /* weighted least-squares plane z = a x + b y + c in the body frame; returns 0 if degenerate */
 static int fit_plane(const sc_vec3 *p, const double *w, int n, sc_vec3 *normal)
@@ -115,6 +117,13 @@ sc_vec3 sc_orient_torque(const sc_creature *c, sc_quat rotation, sc_vec3 omega, 
     if (v3_len(heading) > 1e-9) {
         heading = v3_norm(heading);
         double yaw_angle = atan2(v3_dot(v3_cross(forward, heading), up), v3_dot(forward, heading));
+        /* turn at a pace the legs can follow, and not at all while a planted foot is out of
+           reach: the stance reflex steps it first */
+        yaw_angle = fmax(-MAX_YAW_PULL, fmin(MAX_YAW_PULL, yaw_angle));
+        for (int i = 0; i < c->model->leg_count; i++)
+            if (c->legs[i].state == SC_LEG_STANCE &&
+                (c->legs[i].unreachable || (c->legs[i].flags & SC_FLAG_STRETCHED)))
+                yaw_angle = 0;
         yaw = v3_scale(up, yaw_angle);
     }
     /* torque = axis x delta x c1 - omega x c2, in units of the body's inertia */

@@ -204,7 +204,7 @@ static double walk_depth_of(int stairs, const double *p)
     return stairs ? test_stairs_depth(p[0], p[2]) : (p[2] < 0 ? -p[2] : 0);
 }
 
-walk_metrics test_walk(sc_model *model, int stairs, sc_vec3 goal)
+walk_metrics test_walk(sc_model *model, int stairs, sc_vec3 goal, double heading_deg)
 {
     walk_metrics result = {0, 0, 0, 99, 0, -1};
     test_mesh mesh = stairs ? test_stairs() : test_flat_ground(5);
@@ -219,6 +219,7 @@ walk_metrics test_walk(sc_model *model, int stairs, sc_vec3 goal)
     sc_creature_def def = sc_default_creature_def();
     def.position = (sc_vec3){0, 0, 0.05};
     def.seed = 7;
+    def.heading_deg = heading_deg;
     if (sc_world_add_creature(world, model, &def, &id, err, sizeof err) != SC_OK) {
         fprintf(stderr, "%s\n", err);
         result.non_finite = 1;

@@ -68,9 +68,9 @@ typedef struct walk_metrics {
     int reached_frame;     /* first frame within 0.1 m of the goal, or -1 */
 } walk_metrics;
 
-/** Walks model for 10 s at 60 Hz toward goal on flat ground or the staircase, measuring as it goes.
- */
-walk_metrics test_walk(sc_model *model, int stairs, sc_vec3 goal);
+/** Walks model for 10 s at 60 Hz toward goal on flat ground or the staircase, starting at
+    heading_deg, measuring as it goes. */
+walk_metrics test_walk(sc_model *model, int stairs, sc_vec3 goal, double heading_deg);
 
 /** Prints the metrics and checks them: goal reached, slip <= 1 mm, depth <= 2 mm, half anchored. */
 void test_check_walk(const char *name, walk_metrics m, int legs);

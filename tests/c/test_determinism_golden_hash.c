@@ -16,7 +16,7 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xdb58951d8f65d6d1ULL},
+    {"GNU-Release", 0xbda120ddf90cc4d6ULL},
     {"Clang-Debug", 0xdb58951d8f65d6d1ULL},
 };
 

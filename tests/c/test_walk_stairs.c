@@ -12,7 +12,7 @@ int main(void)
         return sc_test_finish("walk stairs");
     double top_x = 1.5;
     test_check_walk("stairs",
-                    test_walk(huntsman, 1, (sc_vec3){top_x, 0, test_stairs_height(top_x)}),
+                    test_walk(huntsman, 1, (sc_vec3){top_x, 0, test_stairs_height(top_x)}, 0.0),
                     sc_model_leg_count(huntsman));
     sc_model_free(huntsman);
     return sc_test_finish("walk stairs");
