@@ -19,6 +19,8 @@
 #define MIN_SWING_PHASE 0.3
 /* the body's whiskers feel surfaces this far, as a share of initElev */
 #define WHISKER_SHARE 1.5
+/* ... and the hull collides with what they feel closer than this share of initElev */
+#define HULL_GATE_SHARE 0.85
 /* ... and resist extension past this share of their reach */
 #define RESIST_SHARE 0.85
 /* the body looks this far ahead (seconds at scale 1) for a surface it is about to meet */
@@ -529,6 +531,7 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
     sc_vec3 force = v3(0, 0, 0);
     double front = m->hull[7].x * c->scale, back = m->hull[0].x * c->scale;
     int felt = 0;
+    double nearest = 1e300;
     for (int k = 0; k < 3; k++) {
         sc_vec3 whisker =
             v3_madd(position, quat_rotate(rotation, v3(1, 0, 0)), front + (back - front) * k / 2.0);
@@ -538,6 +541,7 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
             continue;
         sc_vec3 away = v3_sub(whisker, near_point);
         double gap = v3_len(away);
+        nearest = fmin(nearest, gap);
         sc_vec3 dir = gap > 1e-12 ? v3_scale(away, 1.0 / gap) : near_normal;
         double lift = omega_e * omega_e * (target - gap) -
                       2 * ELEVATION_ZETA * omega_e * v3_dot(velocity, dir);
@@ -558,6 +562,9 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         if (into > allowed)
             push_velocity = v3_madd(push_velocity, ahead_normal, into - allowed);
     }
+    /* the hull's contacts run only when a whisker feels a surface near enough to touch it:
+       Embree's point queries are the broad phase in front of ODE's narrow phase */
+    sc_physics_set_colliding(env->physics, c->body, nearest < HULL_GATE_SHARE * target);
     if (felt) {
         force = v3_scale(force, 1.0 / felt);
     } else {

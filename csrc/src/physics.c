@@ -31,6 +31,7 @@ struct sc_physics {
     int body_capacity;
     int body_count;
     dBodyID *bodies;
+    dGeomID *geoms;            /* a hull body's collision geom, NULL for target-node spheres */
     physics_hull *hulls;       /* one per body slot, used by hull bodies */
     unsigned long random_seed; /* this world's state of ODE's solver randomisation */
     int mesh_count;
@@ -64,9 +65,11 @@ sc_status sc_physics_create(sc_vec3 gravity, int max_bodies, sc_physics **out, c
     if (!p)
         return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory creating the physics world");
     p->bodies = calloc((size_t)max_bodies, sizeof(dBodyID));
+    p->geoms = calloc((size_t)max_bodies, sizeof(dGeomID));
     p->hulls = calloc((size_t)max_bodies, sizeof(physics_hull));
-    if (!p->bodies || !p->hulls) {
+    if (!p->bodies || !p->geoms || !p->hulls) {
         free(p->bodies);
+        free(p->geoms);
         free(p->hulls);
         free(p);
         return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory creating the physics world");
@@ -81,6 +84,10 @@ sc_status sc_physics_create(sc_vec3 gravity, int max_bodies, sc_physics **out, c
     dWorldSetCFM(p->world, 1e-6);
     dWorldSetContactSurfaceLayer(p->world, 1e-4);
     dWorldSetContactMaxCorrectingVel(p->world, 0.5);
+    /* reserve the step's working memory up front (scaled with the bodies), so stepping does
+       not go back to the allocator */
+    dWorldStepReserveInfo reserve = {sizeof reserve, 1.5f, 4096u * (unsigned)max_bodies + 262144u};
+    dWorldSetStepMemoryReservationPolicy(p->world, &reserve);
     *out = p;
     return SC_OK;
 }
@@ -164,6 +171,7 @@ int sc_physics_add_hull_body(sc_physics *p, double mass, sc_vec3 lo, sc_vec3 hi,
     build_box_hull(h, lo, hi);
     dGeomID g = dCreateConvex(p->space, h->planes, 6, h->points, 8, h->polygons);
     dGeomSetBody(g, b);
+    p->geoms[handle] = g;
     dBodySetPosition(b, position.x, position.y, position.z);
     dQuaternion q = {rotation.w, rotation.x, rotation.y, rotation.z};
     dBodySetQuaternion(b, q);
@@ -181,6 +189,17 @@ int sc_physics_add_sphere_body(sc_physics *p, double mass, double radius, sc_vec
     dBodySetGravityMode(b, 0);
     dBodySetAutoDisableFlag(b, 0);
     return handle;
+}
+
+void sc_physics_set_colliding(sc_physics *p, int body, int colliding)
+{
+    dGeomID g = p->geoms[body];
+    if (!g || (dGeomIsEnabled(g) != 0) == (colliding != 0))
+        return;
+    if (colliding)
+        dGeomEnable(g);
+    else
+        dGeomDisable(g);
 }
 
 void sc_physics_set_kinematic(sc_physics *p, int body, int kinematic)
@@ -289,6 +308,7 @@ void sc_physics_free(sc_physics *p)
     dSpaceDestroy(p->space);
     dWorldDestroy(p->world);
     free(p->bodies);
+    free(p->geoms);
     free(p->hulls);
     free(p);
 }

@@ -24,6 +24,10 @@ int sc_physics_add_hull_body(sc_physics *physics, double mass, sc_vec3 lo, sc_ve
 /* adds a target-node sphere body (no gravity, no environment collision); returns its handle */
 int sc_physics_add_sphere_body(sc_physics *physics, double mass, double radius, sc_vec3 position);
 
+/* turns a hull body's contacts on or off (off while nothing is near it, to skip the narrow phase)
+ */
+void sc_physics_set_colliding(sc_physics *physics, int body, int colliding);
+
 /* makes a body kinematic (anchored, moved only by the caller) or dynamic again */
 void sc_physics_set_kinematic(sc_physics *physics, int body, int kinematic);
 
