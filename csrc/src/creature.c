@@ -210,6 +210,8 @@ static int leg_reaches(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
     sc_quat parent_rot;
     leg_parent(c, leg, position, rotation, &parent_pos, &parent_rot);
     sc_ik_def def = sc_default_ik_def();
+    /* a quick check: the warm start and two fresh ones */
+    def.restarts = 3;
     def.use_floor = 1;
     def.floor_point = point;
     def.floor_normal = normal;
@@ -773,8 +775,7 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
         sc_ik_solve_leg(m, i, &parent_pos, &parent_rot, c->scale, &target, &def, c->legs[i].angles,
                         &result);
         c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
-        c->legs[i].shortfall = v3_sub(
-            target, sc_ik_leg_end(m, i, &parent_pos, &parent_rot, c->scale, c->legs[i].angles));
+        c->legs[i].shortfall = v3_sub(target, result.end);
         for (int j = 0; j < leg->info.joint_count; j++) {
             sc_quat q = quat_axis_angle(leg->joints[j].axis_bone, c->legs[i].angles[j]);
             double *out = c->bone_rotations + 4 * leg->joints[j].bone;

@@ -14,6 +14,7 @@ sc_ik_def sc_default_ik_def(void)
     def.tolerance = 0.001;
     def.damping = 0.02;
     def.rest_pull = 0.02;
+    def.restarts = 9;
     def.use_floor = 0;
     def.floor_point = v3(0, 0, 0);
     def.floor_normal = v3(0, 0, 1);
@@ -111,7 +112,7 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
     int within_reach = v3_dist(coxa, *target) < leg->info.length * scale;
     if (result.error > tolerance && within_reach) {
         double best_bend = 1e300;
-        for (int start = 0; start < 9; start++) {
+        for (int start = 0; start < def->restarts; start++) {
             double fresh[SC_MAX_LEG_JOINTS], bend = 0;
             /* rest, then four patterns of bending toward the limits, halfway and most of the way */
             int pattern = (start - 1) % 4;
@@ -258,6 +259,7 @@ static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_q
         last_residual = residual;
     }
     result.error = v3_len(error);
+    result.end = end;
     result.iterations = iteration;
     for (int j = 0; j < n; j++)
         result.at_limit +=

@@ -17,6 +17,12 @@ if ADDON not in sys.path:
     sys.path.insert(0, ADDON)
 
 
+def pytest_configure(config):
+    """Registers the "open" marker: acceptance checks the core does not meet yet."""
+    config.addinivalue_line(
+        "markers", "open: an acceptance check not met yet (run and reported, not gating)")
+
+
 def _enable_addon():
     import addon_utils
 

@@ -16,7 +16,7 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xbda120ddf90cc4d6ULL},
+    {"GNU-Release", 0x8712b2e22dbe9addULL},
     {"Clang-Debug", 0xdb58951d8f65d6d1ULL},
 };
 

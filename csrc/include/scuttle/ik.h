@@ -16,6 +16,7 @@ typedef struct sc_ik_def {
         tolerance; /* stop when the foot is this close to the target, as a fraction of leg length */
     double damping;       /* lambda of damped least squares, as a fraction of leg length */
     double rest_pull;     /* null-space pull toward the rest pose per iteration, 0..1 */
+    int restarts;         /* fresh starts tried when the warm start misses, default 9 */
     int use_floor;        /* keep the joints above the plane through floor_point */
     sc_vec3 floor_point;  /* a point of the surface under the leg, world */
     sc_vec3 floor_normal; /* its unit normal, pointing away from the surface */
@@ -27,6 +28,7 @@ sc_ik_def sc_default_ik_def(void);
 /** Outcome of one solve. */
 typedef struct sc_ik_result {
     double error; /* distance from end effector to target, metres */
+    sc_vec3 end;  /* where the end effector got, world */
     int iterations;
     int at_limit; /* number of joints held at a limit */
 } sc_ik_result;
