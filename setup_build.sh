@@ -135,6 +135,7 @@ case "$MODE" in
         ;;
     bench)
         for b in build/bench_*; do "$b" "$ROOT"; done
+        blender -b --factory-startup --python-exit-code 1 -P tests/bench/bench_bake.py
         ;;
     *)
         echo "usage: $0 [test|demo|bench]" >&2
