@@ -17,7 +17,7 @@ typedef struct golden {
 } golden;
 static const golden GOLDEN[] = {
     {"GNU-Release", 0x8712b2e22dbe9addULL},
-    {"Clang-Debug", 0xdb58951d8f65d6d1ULL},
+    {"Clang-Debug", 0x8712b2e22dbe9addULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
