@@ -204,10 +204,14 @@ void sc_physics_set_colliding(sc_physics *p, int body, int colliding)
 
 void sc_physics_set_kinematic(sc_physics *p, int body, int kinematic)
 {
-    if (kinematic)
+    /* an anchored body does not move at all: disabled, the stepper skips it */
+    if (kinematic) {
         dBodySetKinematic(p->bodies[body]);
-    else
+        dBodyDisable(p->bodies[body]);
+    } else {
+        dBodyEnable(p->bodies[body]);
         dBodySetDynamic(p->bodies[body]);
+    }
 }
 
 sc_vec3 sc_physics_position(const sc_physics *p, int body)
