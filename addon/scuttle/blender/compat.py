@@ -94,3 +94,32 @@ def ensure_object_mode(context: bpy.types.Context) -> None:
     """Leaves edit/pose mode so data edits take effect."""
     if context.object is not None and context.object.mode != "OBJECT":
         bpy.ops.object.mode_set(mode="OBJECT")
+
+
+def group_sockets(group: bpy.types.NodeTree, in_out: str) -> list:
+    """The interface sockets of a node group, inputs ('INPUT') or outputs ('OUTPUT'), in order."""
+    if VERSION >= (4, 0, 0):
+        return [item for item in group.interface.items_tree
+                if item.item_type == "SOCKET" and item.in_out == in_out]
+    return list(group.inputs if in_out == "INPUT" else group.outputs)
+
+
+def clear_group_interface(group: bpy.types.NodeTree) -> None:
+    """Removes every input and output socket from a node group's interface."""
+    if VERSION >= (4, 0, 0):
+        group.interface.clear()
+        return
+    group.inputs.clear()
+    group.outputs.clear()
+
+
+def modifier_input_keys(group: bpy.types.NodeTree) -> dict:
+    """Maps each input name of a geometry-nodes group to the key its value has on a Nodes
+    modifier (``Input_2`` in 3.x, ``Socket_2`` in 4.x: the socket's identifier)."""
+    return {s.name: s.identifier for s in group_sockets(group, "INPUT")}
+
+
+def mark_modifier_group(group: bpy.types.NodeTree) -> None:
+    """Marks a geometry-nodes group as usable by a Nodes modifier (4.x has a flag for it)."""
+    if VERSION >= (4, 0, 0) and hasattr(group, "is_modifier"):
+        group.is_modifier = True
