@@ -390,6 +390,70 @@ class SCUTTLE_OT_use_take(bpy.types.Operator):
         return {"FINISHED"}
 
 
+class SCUTTLE_OT_add_fur(bpy.types.Operator):
+    """Grow fur on the creature's skin: shells and fins from a fur preset, as a geometry-nodes
+    modifier after the Armature modifier (applying again resets it, it never stacks)"""
+
+    bl_idname = "scuttle.add_fur"
+    bl_label = "Add Fur"
+    bl_options = {"REGISTER", "UNDO"}
+
+    preset: StringProperty(name="Fur Preset", default="tarantula",
+                           description="Fur preset: tarantula (thick coat: shells and fins), "
+                           "huntsman (sparse bristles: fins on the legs), house_spider")
+    object: StringProperty(name="Object", description="Skin mesh, or an armature whose skin "
+                           "meshes get fur (empty: the active object)")
+    fin_group: StringProperty(name="Fin Vertex Group", description="Grow fins only on edges "
+                              "whose two points are in this vertex group (empty: the preset's "
+                              "edges)")
+
+    def execute(self, context):
+        from . import fur
+
+        try:
+            skins = fur.resolve_skins(context, self.object)
+            for skin in skins:
+                preset = fur.check(skin, self.preset, self.fin_group)
+        except fur.FurError as exc:
+            return _fail(self, str(exc))
+        from ..io import fur as fur_io
+
+        for skin in skins:
+            fur.add_fur(skin, self.preset, self.fin_group)
+            if preset.fin_edges == "LEGS" and fur.leg_material(skin) is None:
+                self.report({"WARNING"}, f"'{skin.name}' has no Scuttle Legs material: fins on "
+                                         "every edge")
+        names = ", ".join(s.name for s in skins)
+        self.report({"INFO"}, f"fur {preset.name} on {names}: {fur_io.describe(preset)}")
+        return {"FINISHED"}
+
+
+class SCUTTLE_OT_remove_fur(bpy.types.Operator):
+    """Remove Scuttle's fur from the skin (the modifier, and the node groups and materials it
+    added when nothing else uses them)"""
+
+    bl_idname = "scuttle.remove_fur"
+    bl_label = "Remove Fur"
+    bl_options = {"REGISTER", "UNDO"}
+
+    object: StringProperty(name="Object", description="Skin mesh, or an armature whose skin "
+                           "meshes lose their fur (empty: the active object)")
+
+    def execute(self, context):
+        from . import fur
+
+        try:
+            skins = fur.resolve_skins(context, self.object)
+        except fur.FurError as exc:
+            return _fail(self, str(exc))
+        removed = [s.name for s in skins if fur.remove_fur(s)]
+        if not removed:
+            self.report({"INFO"}, f"no fur on {', '.join(s.name for s in skins)}")
+        else:
+            self.report({"INFO"}, f"removed fur from {', '.join(removed)}")
+        return {"FINISHED"}
+
+
 def menu_import(self, context):
     self.layout.operator(SCUTTLE_OT_import_skeleton.bl_idname, text="OGRE Skeleton (.skeleton.xml)")
 
@@ -400,7 +464,7 @@ def menu_export(self, context):
 
 CLASSES = (SCUTTLE_OT_import_skeleton, SCUTTLE_OT_export_skeleton, SCUTTLE_OT_bake,
            SCUTTLE_OT_apply_preset, SCUTTLE_OT_save_preset, SCUTTLE_OT_detect_legs,
-           SCUTTLE_OT_use_take)
+           SCUTTLE_OT_use_take, SCUTTLE_OT_add_fur, SCUTTLE_OT_remove_fur)
 
 
 def register() -> None:

@@ -208,8 +208,49 @@ class SCUTTLE_PT_bake(_ScuttlePanel, bpy.types.Panel):
                 op.take = action.name
 
 
+class SCUTTLE_PT_fur(_ScuttlePanel, bpy.types.Panel):
+    bl_idname = "SCUTTLE_PT_fur"
+    bl_label = "Fur"
+    bl_parent_id = "SCUTTLE_PT_main"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    @classmethod
+    def poll(cls, context):
+        return _creature(context) is not None
+
+    def draw(self, context):
+        from ..io import fur as fur_io
+        from . import compat, fur
+
+        layout = self.layout
+        obj = _creature(context)
+        skins = [c for c in obj.children if c.type == "MESH"]
+        if not skins:
+            layout.label(text="No skin mesh to grow fur on", icon="INFO")
+            return
+        row = layout.row(align=True)
+        for name in fur_io.names():
+            op = row.operator("scuttle.add_fur", text=fur_io.PRESETS[name].label)
+            op.preset = name
+            op.object = obj.name
+        for skin in skins:
+            mod = fur.fur_modifier(skin)
+            if mod is None:
+                continue
+            box = layout.box()
+            row = box.row()
+            row.label(text=f"{skin.name}: {skin.get(fur.TAG, 'fur')}", icon="MOD_PARTICLES")
+            op = row.operator("scuttle.remove_fur", text="", icon="X")
+            op.object = skin.name
+            col = box.column(align=True)
+            col.use_property_split = True
+            keys = compat.modifier_input_keys(mod.node_group)
+            for name in ("Shells", "Shell Length", "Fins", "Fin Length", "Legs Only"):
+                col.prop(mod, f'["{keys[name]}"]', text=name)
+
+
 CLASSES = (SCUTTLE_MT_presets, SCUTTLE_UL_legs, SCUTTLE_PT_main, SCUTTLE_PT_attributes,
-           SCUTTLE_PT_legs, SCUTTLE_PT_environment, SCUTTLE_PT_bake)
+           SCUTTLE_PT_legs, SCUTTLE_PT_environment, SCUTTLE_PT_bake, SCUTTLE_PT_fur)
 
 
 def register() -> None:
