@@ -2,7 +2,7 @@
 
     blender -b [FILE.blend] --factory-startup --python-exit-code 1 -P addon/scuttle/cli.py -- COMMAND [options]
 
-Commands: ``bake``, ``import-skeleton``, ``export-skeleton`` and ``contact-sheet`` (``--help``
+Commands: ``bake``, ``import-skeleton``, ``export-skeleton``, ``contact-sheet`` and ``fur`` (``--help``
 after a command lists its options). On success the exit code is 0; on any error one line ``scuttle: error: ...`` naming
 what was wrong goes to stderr, the exit code is 2 and no output file is written.
 """
@@ -104,6 +104,19 @@ def _parser() -> argparse.ArgumentParser:
     sheet.add_argument("--samples", type=int, default=16, help="Cycles samples per frame")
     sheet.add_argument("--columns", type=int, default=3, help="frames per row")
     sheet.add_argument("--out", required=True, help="PATH.png to write")
+
+    fur = sub.add_parser("fur", help="grow fur (shells and fins) on a creature's skin")
+    fur.add_argument("--rig", help="PATH.skeleton.xml (or a rig name from rigs/) to import first")
+    fur.add_argument("--armature", help="armature whose skin gets fur (default: the only one)")
+    fur.add_argument("--object", help="mesh object to put fur on (instead of an armature's skin)")
+    fur.add_argument("--preset", default="tarantula",
+                     help="fur preset: tarantula, huntsman or house_spider (default tarantula)")
+    fur.add_argument("--fin-group", default="", help="fins only on edges in this vertex group")
+    fur.add_argument("--remove", action="store_true", help="remove the fur instead")
+    fur.add_argument("--out", help="PATH.blend to save (default: the opened .blend)")
+    fur.add_argument("--render", help="PATH.png: fins only and fins with shells side by side")
+    fur.add_argument("--size", default="320x240", help="size of one render, WxH")
+    fur.add_argument("--samples", type=int, default=16, help="Cycles samples")
     return parser
 
 
@@ -466,17 +479,77 @@ def cmd_sheet(args) -> int:
     return 0
 
 
+def cmd_fur(args) -> int:
+    import bpy
+
+    from scuttle.io import fur as fur_io
+
+    # validate everything that needs no scene first
+    try:
+        preset = fur_io.validate(fur_io.find(args.preset))
+    except fur_io.FurError as exc:
+        raise CliError(str(exc)) from None
+    out = _check_out_blend(args.out)
+    render = None
+    if args.render:
+        render = _check_out_file(args.render, "image")
+        if not render.endswith(".png"):
+            raise CliError(f"fur render {args.render} must end in .png")
+        try:
+            width, height = (int(v) for v in args.size.lower().split("x"))
+        except ValueError:
+            raise CliError(f"--size '{args.size}' is not WxH") from None
+        if width < 16 or height < 16 or args.samples < 1:
+            raise CliError("--size must be at least 16x16 and --samples at least 1")
+    given = [o for o in ("rig", "armature", "object") if getattr(args, o)]
+    if len(given) > 1:
+        raise CliError(f"give one of --rig, --armature or --object, not --{given[0]} and "
+                       f"--{given[1]}")
+    if not args.rig and not bpy.data.filepath:
+        raise CliError("nothing to put fur on: open a .blend or give --rig")
+    if args.object:
+        target = bpy.data.objects.get(args.object)
+        if target is None:
+            raise CliError(f"no object named '{args.object}'")
+    elif args.rig:
+        if not bpy.data.filepath:
+            _clear_startup_scene()
+        target = _import_rig(args.rig)
+    else:
+        target = _find_armature(args.armature)
+    if args.remove:
+        _run_operator(bpy.ops.scuttle.remove_fur, f"removing fur from {target.name}",
+                      object=target.name)
+    else:
+        _run_operator(bpy.ops.scuttle.add_fur, f"adding fur to {target.name}",
+                      preset=preset.name, object=target.name, fin_group=args.fin_group)
+    if out is not None:
+        _save_blend(out)
+    what = "removed fur from" if args.remove else f"fur {preset.name} ({fur_io.describe(preset)}) on"
+    print(f"scuttle: {what} {target.name}" + (f" -> {out}" if out else ""), flush=True)
+    if render is not None and not args.remove:
+        from scuttle.blender import fur as fur_mod
+
+        skins = fur_mod.resolve_skins(bpy.context, target.name)
+        result = fur_mod.render_comparison(bpy.context, skins[0], render, width, height,
+                                           args.samples)
+        print(f"scuttle: fur render (fins only | fins and shells) -> {render}: "
+              f"{result['seconds'][0]:.1f} s + {result['seconds'][1]:.1f} s, coverage "
+              f"{result['coverage'][0]:.3f} | {result['coverage'][1]:.3f}", flush=True)
+    return 0
+
+
 def main(argv: list[str]) -> int:
     """Runs one command; returns the process exit code."""
     parser = _parser()
     try:
         args = parser.parse_args(_script_args(argv))
         if args.command is None:
-            raise CliError("give a command: bake, import-skeleton, export-skeleton or "
-                           "contact-sheet")
+            raise CliError("give a command: bake, import-skeleton, export-skeleton, "
+                           "contact-sheet or fur")
         _enable_addon()
         return {"bake": cmd_bake, "import-skeleton": cmd_import, "export-skeleton": cmd_export,
-                "contact-sheet": cmd_sheet}[args.command](args)
+                "contact-sheet": cmd_sheet, "fur": cmd_fur}[args.command](args)
     except CliError as exc:
         print(f"scuttle: error: {exc}", file=sys.stderr, flush=True)
         return EXIT_ERROR
