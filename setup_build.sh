@@ -113,7 +113,11 @@ demo_blender() {
         --out out/demo.blend --report out/demo.json
     blender -b out/demo.blend --factory-startup --python-exit-code 1 -P addon/scuttle/cli.py -- \
         contact-sheet --frames 1,120,240,360,480,600 --size 320x180 --samples 16 --out out/demo.png
-    echo "== out/demo.blend (open it and press play), out/demo.png, out/demo.json"
+    echo "== demo: tarantula fur, fins only (left) and fins with shells (right), Cycles on the CPU"
+    blender -b --factory-startup --python-exit-code 1 -P addon/scuttle/cli.py -- \
+        fur --rig tarantula --preset tarantula --out out/fur.blend \
+        --render out/fur.png --size 400x300 --samples 32
+    echo "== out/demo.blend (open it and press play), out/demo.png, out/demo.json, out/fur.blend, out/fur.png"
 }
 
 # everything below uses Debian's toolchain and python (the one Blender runs)

@@ -7,8 +7,8 @@ Its node group "Scuttle Fur" builds, from the deformed skin:
 * shells: the skin as an instance, duplicated ``Shells`` times (Duplicate Elements, so the count
   is an input and no repeat zone is needed), each copy realized and pushed out along its smooth
   normals by ``scuttle_shell * Shell Length`` where ``scuttle_shell`` = k / N for copy k = 1..N;
-* fins: the chosen edges extruded along the vertex normals by ``Fin Length`` (Extrude Mesh on
-  edges), kept as separate strips; ``scuttle_fin`` is 0 at a fin's root and 1 at its tip.
+* fins: the chosen edges extruded (Extrude Mesh on edges) and their tips raised along the skin's
+  unit vertex normals by ``Fin Length``, kept as separate strips; ``scuttle_fin`` is 0 at a fin's root and 1 at its tip.
 
 Every point of the shells and fins also carries ``scuttle_root``, its place on the skin, so a strand
 keeps its place from shell to shell and along a fin. The shell shader draws Voronoi strand sites
@@ -37,7 +37,7 @@ GEOMETRY_GROUP = "Scuttle Fur"
 SHELL_SHADER = "Scuttle Fur Shell Shader"
 FIN_SHADER = "Scuttle Fur Fin Shader"
 TAG = "scuttle_fur"  # custom property on everything this module creates
-GROUP_VERSION = 1  # bump when the node trees change: older groups are rebuilt
+GROUP_VERSION = 2  # bump when the node trees change: older groups are rebuilt
 
 
 class FurError(ValueError):
@@ -196,11 +196,16 @@ def geometry_group() -> bpy.types.NodeTree:
     where = _math(t, "MAXIMUM", _out(leg_faces, "Selection"), not_legs_only, 3, 5)
     chosen = _math(t, "MULTIPLY", mask_ok, where, 4, 4)
     chosen = _math(t, "MULTIPLY", chosen, _out(gin, "Fins"), 5, 4)
+    # the skin's unit vertex normals, captured before extrusion (its own Offset would average
+    # edge normals, shortening fins at corners); the new tip points inherit them
+    along = t.node("GeometryNodeCaptureAttribute", 5, 1, data_type="FLOAT_VECTOR",
+                   domain="POINT")
+    t.link(_out(root, "Geometry"), along.inputs[0])
+    t.link(_out(normal, "Normal"), along.inputs[1])
     extrude = t.node("GeometryNodeExtrudeMesh", 6, 2, mode="EDGES")
-    t.link(_out(root, "Geometry"), _in(extrude, "Mesh"))
+    t.link(along.outputs[0], _in(extrude, "Mesh"))
     t.link(chosen, _in(extrude, "Selection"))
-    t.link(_out(normal, "Normal"), _in(extrude, "Offset"))
-    t.link(_out(gin, "Fin Length"), _in(extrude, "Offset Scale"))
+    _in(extrude, "Offset Scale").default_value = 0.0
     # extrusion appends the new (tip) points after the skin's own
     size = t.node("GeometryNodeAttributeDomainSize", 5, 6, component="MESH")
     t.link(_out(gin, "Geometry"), _in(size, "Geometry"))
@@ -208,10 +213,17 @@ def geometry_group() -> bpy.types.NodeTree:
     tip = _math(t, "GREATER_THAN", _out(index, "Index"), 0.0, 7, 6)
     bound = _math(t, "SUBTRACT", _out(size, "Point Count"), 0.5, 7, 7)
     t.link(bound, tip.node.inputs[1])
-    fin_value = t.node("GeometryNodeStoreNamedAttribute", 7, 2, data_type="FLOAT",
+    raise_by = t.node("ShaderNodeVectorMath", 7, 4, operation="SCALE")
+    t.link(along.outputs[1], raise_by.inputs[0])
+    t.link(_out(gin, "Fin Length"), _in(raise_by, "Scale"))
+    raised = t.node("GeometryNodeSetPosition", 7, 3)
+    t.link(_out(extrude, "Mesh"), _in(raised, "Geometry"))
+    t.link(tip, _in(raised, "Selection"))
+    t.link(_out(raise_by, "Vector"), _in(raised, "Offset"))
+    fin_value = t.node("GeometryNodeStoreNamedAttribute", 8, 2, data_type="FLOAT",
                        domain="POINT")
     _in(fin_value, "Name").default_value = fur_io.FIN_ATTRIBUTE
-    t.link(_out(extrude, "Mesh"), _in(fin_value, "Geometry"))
+    t.link(_out(raised, "Geometry"), _in(fin_value, "Geometry"))
     t.link(tip, _in(fin_value, "Value", "_Float"))
     strips = t.node("GeometryNodeSeparateGeometry", 8, 2, domain="FACE")
     t.link(_out(fin_value, "Geometry"), _in(strips, "Geometry"))
@@ -613,7 +625,7 @@ def render_comparison(context: bpy.types.Context, obj: bpy.types.Object, out_pat
     if camera.name not in scene.collection.objects:
         scene.collection.objects.link(camera)
     scene.camera = camera
-    camera.location = centre + Vector((-0.45, 0.75, 0.5)).normalized() * size * 2.6
+    camera.location = centre + Vector((-0.45, 0.75, 0.5)).normalized() * size * 2.35
     camera.rotation_euler = (centre - camera.location).to_track_quat("-Z", "Y").to_euler()
 
     shells = get_input(obj, "Shells")
