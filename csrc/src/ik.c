@@ -21,6 +21,43 @@ sc_ik_def sc_default_ik_def(void)
     return def;
 }
 
+/* sines and cosines of half of each of n angles: Taylor polynomials where every half-angle is
+   within 0.8 rad (the terms left out are below 1.3e-19), the C library otherwise */
+static void half_sincos(const double *angles, int n, double *s, double *c)
+{
+    int small = 1;
+    for (int j = 0; j < n; j++)
+        small &= fabs(angles[j]) <= 1.6;
+    if (!small) {
+        for (int j = 0; j < n; j++) {
+            s[j] = sin(0.5 * angles[j]);
+            c[j] = cos(0.5 * angles[j]);
+        }
+        return;
+    }
+    for (int j = 0; j < n; j++) {
+        double h = 0.5 * angles[j], t = h * h;
+        s[j] =
+            h *
+            (1 + t * (-1 / 6.0 +
+                      t * (1 / 120.0 + t * (-1 / 5040.0 +
+                                            t * (1 / 362880.0 +
+                                                 t * (-1 / 39916800.0 +
+                                                      t * (1 / 6227020800.0 +
+                                                           t * (-1 / 1307674368000.0 +
+                                                                t * (1 / 355687428096000.0)))))))));
+        c[j] = 1 + t * (-1 / 2.0 +
+                        t * (1 / 24.0 +
+                             t * (-1 / 720.0 +
+                                  t * (1 / 40320.0 +
+                                       t * (-1 / 3628800.0 +
+                                            t * (1 / 479001600.0 +
+                                                 t * (-1 / 87178291200.0 +
+                                                      t * (1 / 20922789888000.0 +
+                                                           t * (-1 / 6402373705728000.0)))))))));
+    }
+}
+
 /* joint positions, world axes and the end effector for angles */
 static sc_vec3 chain_pose(const sc_model_leg *leg, sc_vec3 parent_pos, sc_quat parent_rot,
                           double scale, const double *angles, sc_vec3 *joint_pos,
@@ -29,16 +66,23 @@ static sc_vec3 chain_pose(const sc_model_leg *leg, sc_vec3 parent_pos, sc_quat p
     sc_vec3 pos = parent_pos;
     sc_quat rot = parent_rot;
     int n = leg->info.joint_count;
+    double sines[SC_MAX_LEG_JOINTS], cosines[SC_MAX_LEG_JOINTS];
+    half_sincos(angles, n, sines, cosines);
     for (int j = 0; j < n; j++) {
-        pos = v3_add(pos, quat_rotate(rot, v3_scale(leg->offsets[j], scale)));
-        sc_quat delta = quat_axis_angle(leg->joints[j].axis_bone, angles[j]);
-        rot = quat_mul(rot, quat_mul(leg->rest_local[j], delta));
+        const sc_model_joint *joint = &leg->joints[j];
+        pos = v3_madd(pos, quat_rotate(rot, leg->offsets[j]), scale);
         if (joint_pos)
             joint_pos[j] = pos;
+        /* the hinge turns about its own axis, so its world axis is the parent's view of it */
         if (joint_axis)
-            joint_axis[j] = quat_rotate(rot, leg->joints[j].axis_bone);
+            joint_axis[j] = quat_rotate(rot, joint->axis_parent);
+        /* rest_local R(axis_bone, a) = cos(a/2) rest_local + sin(a/2) rest_local (0, axis_bone) */
+        double s = sines[j], c = cosines[j];
+        sc_quat r = leg->rest_local[j], d = joint->rest_axis;
+        rot = quat_mul(
+            rot, quat(c * r.w + s * d.w, c * r.x + s * d.x, c * r.y + s * d.y, c * r.z + s * d.z));
     }
-    return v3_add(pos, quat_rotate(rot, v3_scale(leg->offsets[n], scale)));
+    return v3_madd(pos, quat_rotate(rot, leg->offsets[n]), scale);
 }
 
 sc_vec3 sc_ik_leg_end(const sc_model *model, int leg, const sc_vec3 *parent_position,
@@ -48,25 +92,33 @@ sc_vec3 sc_ik_leg_end(const sc_model *model, int leg, const sc_vec3 *parent_posi
                       NULL);
 }
 
-/* solves the symmetric 3x3 system a x = b by Cramer's rule; returns 0 when singular */
-static int solve3(const double a[3][3], const double b[3], double x[3])
+/* the inverse of the 3x3 matrix a by its adjugate; returns 0 when singular */
+static int invert3(const double a[3][3], double inv[3][3])
 {
-    double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
-                 a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
-                 a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+    double c00 = a[1][1] * a[2][2] - a[1][2] * a[2][1];
+    double c01 = a[0][2] * a[2][1] - a[0][1] * a[2][2];
+    double c02 = a[0][1] * a[1][2] - a[0][2] * a[1][1];
+    double det = a[0][0] * c00 + a[1][0] * c01 + a[2][0] * c02;
     if (fabs(det) < 1e-300)
         return 0;
-    for (int c = 0; c < 3; c++) {
-        double m[3][3];
-        for (int r = 0; r < 3; r++)
-            for (int k = 0; k < 3; k++)
-                m[r][k] = k == c ? b[r] : a[r][k];
-        x[c] = (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])) /
-               det;
-    }
+    double f = 1.0 / det;
+    inv[0][0] = c00 * f;
+    inv[0][1] = c01 * f;
+    inv[0][2] = c02 * f;
+    inv[1][0] = (a[1][2] * a[2][0] - a[1][0] * a[2][2]) * f;
+    inv[1][1] = (a[0][0] * a[2][2] - a[0][2] * a[2][0]) * f;
+    inv[1][2] = (a[0][2] * a[1][0] - a[0][0] * a[1][2]) * f;
+    inv[2][0] = (a[1][0] * a[2][1] - a[1][1] * a[2][0]) * f;
+    inv[2][1] = (a[0][1] * a[2][0] - a[0][0] * a[2][1]) * f;
+    inv[2][2] = (a[0][0] * a[1][1] - a[0][1] * a[1][0]) * f;
     return 1;
+}
+
+static sc_vec3 mul3(const double m[3][3], sc_vec3 v)
+{
+    return v3(m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
+              m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+              m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z);
 }
 
 static double clamp(double v, double lo, double hi)
@@ -161,7 +213,9 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
     return SC_OK;
 }
 
-/* one damped least squares solve from the given angles */
+/* one damped least squares solve from the given angles; the answer is the first iterate within
+   the tolerances, or else the best one seen (an iteration can overshoot: the floor push and the
+   target may take turns, and the iterate an oscillation happens to end on is chance) */
 static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_quat parent_rot,
                                double scale, sc_vec3 target, const sc_ik_def *def, double *angles)
 {
@@ -174,35 +228,45 @@ static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_q
         angles[j] = clamp(isfinite(angles[j]) ? angles[j] : 0.0, leg->joints[j].lower,
                           leg->joints[j].upper);
 
-    sc_ik_result result = {0};
     sc_vec3 end = chain_pose(leg, parent_pos, parent_rot, scale, angles, joint_pos, joint_axis);
     sc_vec3 error = v3_sub(target, end);
-    int iteration = 0;
-    double last_residual = 1e300;
-    int stalled = 0;
-    for (; iteration < def->max_iterations &&
-           (v3_len(error) > tolerance || floor_depth(def, joint_pos, end, n) > tolerance);
-         iteration++) {
+    double distance = v3_len(error), depth = floor_depth(def, joint_pos, end, n);
+    /* the best iterate so far by distance plus floor depth */
+    double best_angles[SC_MAX_LEG_JOINTS], best_residual = distance + depth;
+    double best_distance = distance;
+    sc_vec3 best_end = end;
+    memcpy(best_angles, angles, sizeof(double) * (size_t)n);
+    int iteration = 0, stalled = 0, converged = distance <= tolerance && depth <= tolerance;
+    for (; iteration < def->max_iterations && !converged; iteration++) {
         /* jacobian columns; a joint held at a limit and pushed further drops out */
         sc_vec3 column[SC_MAX_LEG_JOINTS];
         double inv_weight[SC_MAX_LEG_JOINTS];
         for (int j = 0; j < n; j++) {
+            const sc_model_joint *joint = &leg->joints[j];
             column[j] = v3_cross(joint_axis[j], v3_sub(end, joint_pos[j]));
-            inv_weight[j] = 1.0 / leg->joints[j].stiffness;
+            inv_weight[j] = joint->inv_stiffness;
             double push = v3_dot(column[j], error);
-            if ((angles[j] <= leg->joints[j].lower + 1e-9 && push < 0) ||
-                (angles[j] >= leg->joints[j].upper - 1e-9 && push > 0))
+            if ((angles[j] <= joint->lower + 1e-9 && push < 0) ||
+                (angles[j] >= joint->upper - 1e-9 && push > 0))
                 inv_weight[j] = 0;
         }
         /* (J W^-1 J^T + lambda^2 I) y = e, then delta = W^-1 J^T y */
-        double a[3][3] = {
-            {lambda * lambda, 0, 0}, {0, lambda * lambda, 0}, {0, 0, lambda * lambda}};
+        double l2 = lambda * lambda;
+        double a[3][3] = {{l2, 0, 0}, {0, l2, 0}, {0, 0, l2}}, inv[3][3];
         for (int j = 0; j < n; j++) {
-            double c[3] = {column[j].x, column[j].y, column[j].z};
-            for (int r = 0; r < 3; r++)
-                for (int k = 0; k < 3; k++)
-                    a[r][k] += inv_weight[j] * c[r] * c[k];
+            sc_vec3 c = v3_scale(column[j], inv_weight[j]);
+            a[0][0] += c.x * column[j].x;
+            a[0][1] += c.x * column[j].y;
+            a[0][2] += c.x * column[j].z;
+            a[1][1] += c.y * column[j].y;
+            a[1][2] += c.y * column[j].z;
+            a[2][2] += c.z * column[j].z;
         }
+        a[1][0] = a[0][1];
+        a[2][0] = a[0][2];
+        a[2][1] = a[1][2];
+        if (!invert3(a, inv))
+            break;
         /* a foot below the floor is asked back above it first */
         sc_vec3 task = error;
         if (def->use_floor) {
@@ -210,55 +274,65 @@ static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_q
             if (below > 0)
                 task = v3_madd(task, def->floor_normal, 2 * below);
         }
-        double e[3] = {task.x, task.y, task.z}, y[3];
-        if (!solve3(a, e, y))
-            break;
+        sc_vec3 y = mul3(inv, task);
         /* pull toward rest projected on the null space: z - W^-1 J^T A^-1 J z */
-        double z[SC_MAX_LEG_JOINTS], jz[3] = {0, 0, 0}, y2[3] = {0, 0, 0};
+        double z[SC_MAX_LEG_JOINTS];
         for (int j = 0; j < n; j++)
             z[j] = -def->rest_pull * angles[j] * inv_weight[j];
         /* joints below the floor plane rise, also through the null space */
-        if (def->use_floor) {
+        if (def->use_floor && depth > 0) {
+            /* n . (axis x (p - joint)) = (p - joint) . (n x axis) */
+            sc_vec3 lever[SC_MAX_LEG_JOINTS];
+            for (int k = 0; k < n; k++)
+                lever[k] = v3_cross(def->floor_normal, joint_axis[k]);
             for (int i = 1; i <= n; i++) {
                 /* the joints past the coxa, and the foot itself */
                 sc_vec3 point = i < n ? joint_pos[i] : end;
-                double depth = -v3_dot(v3_sub(point, def->floor_point), def->floor_normal);
-                if (depth <= 0)
+                double below = -v3_dot(v3_sub(point, def->floor_point), def->floor_normal);
+                if (below <= 0)
                     continue;
                 double g[SC_MAX_LEG_JOINTS], norm = 0;
                 for (int k = 0; k < i; k++) {
-                    g[k] = v3_dot(def->floor_normal,
-                                  v3_cross(joint_axis[k], v3_sub(point, joint_pos[k])));
+                    g[k] = v3_dot(v3_sub(point, joint_pos[k]), lever[k]);
                     norm += g[k] * g[k];
                 }
                 for (int k = 0; k < i && norm > 1e-18; k++)
-                    z[k] += 0.5 * depth * g[k] / norm;
+                    z[k] += 0.5 * below * g[k] / norm;
             }
         }
+        sc_vec3 jz = v3(0, 0, 0);
+        for (int j = 0; j < n; j++)
+            jz = v3_madd(jz, column[j], z[j]);
+        sc_vec3 y2 = mul3(inv, jz);
         for (int j = 0; j < n; j++) {
-            jz[0] += column[j].x * z[j];
-            jz[1] += column[j].y * z[j];
-            jz[2] += column[j].z * z[j];
-        }
-        if (!solve3(a, jz, y2))
-            y2[0] = y2[1] = y2[2] = 0;
-        sc_vec3 yv = v3(y[0], y[1], y[2]), y2v = v3(y2[0], y2[1], y2[2]);
-        for (int j = 0; j < n; j++) {
-            double step = inv_weight[j] * v3_dot(column[j], yv);
-            step += z[j] - inv_weight[j] * v3_dot(column[j], y2v);
+            double step = inv_weight[j] * v3_dot(column[j], v3_sub(y, y2)) + z[j];
             angles[j] = clamp(angles[j] + clamp(step, -0.5, 0.5), leg->joints[j].lower,
                               leg->joints[j].upper);
         }
         end = chain_pose(leg, parent_pos, parent_rot, scale, angles, joint_pos, joint_axis);
         error = v3_sub(target, end);
-        /* stop once an iteration no longer helps: the target is out of reach or blocked */
-        double residual = v3_len(error) + floor_depth(def, joint_pos, end, n);
-        stalled = residual > 0.99 * last_residual ? stalled + 1 : 0;
+        distance = v3_len(error);
+        depth = floor_depth(def, joint_pos, end, n);
+        converged = distance <= tolerance && depth <= tolerance;
+        /* stop once iterations no longer help: the target is out of reach or blocked */
+        double residual = distance + depth;
+        stalled = residual > 0.99 * best_residual ? stalled + 1 : 0;
+        if (residual < best_residual) {
+            best_residual = residual;
+            best_distance = distance;
+            best_end = end;
+            memcpy(best_angles, angles, sizeof(double) * (size_t)n);
+        }
         if (stalled >= 3)
             break;
-        last_residual = residual;
     }
-    result.error = v3_len(error);
+    sc_ik_result result = {0};
+    if (!converged) {
+        memcpy(angles, best_angles, sizeof(double) * (size_t)n);
+        distance = best_distance;
+        end = best_end;
+    }
+    result.error = distance;
     result.end = end;
     result.iterations = iteration;
     for (int j = 0; j < n; j++)

@@ -385,6 +385,9 @@ static sc_status compile_legs(sc_model *m, leg_candidate *cands, int count, char
             mj->lower = ja->limit_min * SC_PI / 180.0;
             mj->upper = ja->limit_max * SC_PI / 180.0;
             mj->stiffness = ja->stiffness;
+            mj->inv_stiffness = 1.0 / ja->stiffness;
+            sc_vec3 b = mj->axis_bone;
+            mj->rest_axis = quat_mul(leg->rest_local[j], quat(0, b.x, b.y, b.z));
         }
     }
     return SC_OK;

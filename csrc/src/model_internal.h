@@ -12,6 +12,9 @@ typedef struct sc_model_joint {
     double rest;         /* twist of the rest rotation about axis_parent, radians */
     double lower, upper; /* limits relative to rest, radians */
     double stiffness;
+    double inv_stiffness; /* 1 / stiffness, the joint's share of a least squares step */
+    sc_quat rest_axis;    /* rest_local (0, axis_bone): rest_local R(axis_bone, a) is
+                             cos(a/2) rest_local + sin(a/2) rest_axis */
 } sc_model_joint;
 
 /* a compiled leg: joints from coxa outward, then the end effector */
