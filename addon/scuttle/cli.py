@@ -2,8 +2,8 @@
 
     blender -b [FILE.blend] --factory-startup --python-exit-code 1 -P addon/scuttle/cli.py -- COMMAND [options]
 
-Commands: ``bake``, ``import-skeleton``, ``export-skeleton``, ``contact-sheet`` and ``fur`` (``--help``
-after a command lists its options). On success the exit code is 0; on any error one line ``scuttle: error: ...`` naming
+Commands: ``bake``, ``import-skeleton``, ``export-skeleton``, ``contact-sheet`` and ``fur``
+(``--help`` after a command lists its options). On success the exit code is 0; on any error one line ``scuttle: error: ...`` naming
 what was wrong goes to stderr, the exit code is 2 and no output file is written.
 """
 
@@ -525,7 +525,8 @@ def cmd_fur(args) -> int:
                       preset=preset.name, object=target.name, fin_group=args.fin_group)
     if out is not None:
         _save_blend(out)
-    what = "removed fur from" if args.remove else f"fur {preset.name} ({fur_io.describe(preset)}) on"
+    what = ("removed fur from" if args.remove
+            else f"fur {preset.name} ({fur_io.describe(preset)}) on")
     print(f"scuttle: {what} {target.name}" + (f" -> {out}" if out else ""), flush=True)
     if render is not None and not args.remove:
         from scuttle.blender import fur as fur_mod

@@ -53,8 +53,31 @@ def _counts(skin):
 
 
 def _state():
-    return (len(bpy.data.node_groups), len(bpy.data.materials),
-            sorted(g.name for g in bpy.data.node_groups), sorted(m.name for m in bpy.data.materials))
+    return (sorted(g.name for g in bpy.data.node_groups),
+            sorted(m.name for m in bpy.data.materials))
+
+
+def test_presets_and_the_shell_ramp_without_blender_data():
+    from scuttle.io import fur as fur_io
+
+    assert fur_io.names() == ["tarantula", "huntsman", "house_spider"]
+    assert fur_io.shell_values(4) == [0.25, 0.5, 0.75, 1.0]
+    assert fur_io.shell_values(0) == []
+    assert fur_io.find("House Spider").name == "house_spider"
+    for name in fur_io.names():
+        assert fur_io.validate(fur_io.find(name)).name == name
+    thick, sparse = fur_io.find("tarantula"), fur_io.find("huntsman")
+    assert thick.shells == 8 and thick.fins and thick.fin_edges == "ALL"
+    assert sparse.shells == 0 and sparse.fins and sparse.fin_edges == "LEGS"
+    assert sparse.coverage < thick.coverage
+    with pytest.raises(fur_io.FurError, match="unknown fur preset 'yeti'"):
+        fur_io.find("yeti")
+    with pytest.raises(fur_io.FurError, match="neither shells nor fins"):
+        fur_io.with_overrides(sparse, fins=False)
+    with pytest.raises(fur_io.FurError, match="shell_length"):
+        fur_io.with_overrides(sparse, shells=3)
+    assert fur_io.with_overrides(thick, shells=12).shells == 12
+    assert "8 shells" in fur_io.describe(thick) and "legs" in fur_io.describe(sparse)
 
 
 @pytest.fixture
@@ -83,8 +106,9 @@ def test_shells_and_fins_in_the_evaluated_mesh(tarantula):
     assert np.count_nonzero(fin == 1.0) == v
     assert len(mesh.vertices) == v * (1 + n) + 2 * v
     assert len(mesh.polygons) == p * (1 + n) + e
-    fin_slot = [i for i, m in enumerate(mesh.materials) if m.name.startswith("Scuttle Fur Fin")]
-    shell_slot = [i for i, m in enumerate(mesh.materials) if m.name.startswith("Scuttle Fur Shell")]
+    slots = [m.name for m in mesh.materials]
+    fin_slot = [i for i, name in enumerate(slots) if name.startswith("Scuttle Fur Fin")]
+    shell_slot = [i for i, name in enumerate(slots) if name.startswith("Scuttle Fur Shell")]
     index = np.empty(len(mesh.polygons), dtype=np.int32)
     mesh.polygons.foreach_get("material_index", index)
     assert np.count_nonzero(index == fin_slot[0]) == e
@@ -312,11 +336,11 @@ def test_comparison_render_is_bounded(tarantula, tmp_path):
     bpy.ops.scuttle.add_fur(preset="tarantula", object=tarantula.name)
     out = str(tmp_path / "fur.png")
     start = time.perf_counter()
-    result = fur.render_comparison(bpy.context, skin, out, 96, 72, 4)
+    result = fur.render_comparison(bpy.context, skin, out, 160, 120, 8)
     seconds = time.perf_counter() - start
-    print(f"fur comparison 2 x 96x72 x 4 samples: {seconds:.1f} s, coverage "
+    print(f"fur comparison 2 x 160x120 x 8 samples: {seconds:.1f} s, coverage "
           f"{result['coverage'][0]:.3f} | {result['coverage'][1]:.3f}")
-    assert seconds < 90.0
+    assert seconds < 60.0
     assert os.path.getsize(out) > 0
     # shells add coat between the fins: the creature covers more of the frame
     assert result["coverage"][1] > result["coverage"][0] > 0.01

@@ -123,3 +123,28 @@ def mark_modifier_group(group: bpy.types.NodeTree) -> None:
     """Marks a geometry-nodes group as usable by a Nodes modifier (4.x has a flag for it)."""
     if VERSION >= (4, 0, 0) and hasattr(group, "is_modifier"):
         group.is_modifier = True
+
+
+def new_capture_node(tree: bpy.types.NodeTree, data_type: str, domain: str):
+    """A Capture Attribute node for one value; returns (node, value input, captured output).
+    4.2 made the node capture a list of items instead of one typed value."""
+    node = tree.nodes.new("GeometryNodeCaptureAttribute")
+    node.domain = domain
+    if hasattr(node, "capture_items"):
+        node.capture_items.clear()
+        item_type = {"FLOAT_VECTOR": "VECTOR", "FLOAT_COLOR": "RGBA"}.get(data_type, data_type)
+        node.capture_items.new(item_type, "Value")
+    else:
+        node.data_type = data_type
+    return node, node.inputs[1], node.outputs[1]
+
+
+def use_dithered_transparency(material: bpy.types.Material) -> None:
+    """EEVEE: dithered (hashed) transparency and shadows; 4.2 renamed the blend settings."""
+    if hasattr(material, "surface_render_method"):
+        material.surface_render_method = "DITHERED"
+    if hasattr(material, "blend_method"):
+        material.blend_method = "HASHED"
+    if hasattr(material, "shadow_method"):
+        material.shadow_method = "HASHED"
+    material.use_backface_culling = False

@@ -7,11 +7,12 @@ Its node group "Scuttle Fur" builds, from the deformed skin:
 * shells: the skin as an instance, duplicated ``Shells`` times (Duplicate Elements, so the count
   is an input and no repeat zone is needed), each copy realized and pushed out along its smooth
   normals by ``scuttle_shell * Shell Length`` where ``scuttle_shell`` = k / N for copy k = 1..N;
-* fins: the chosen edges extruded (Extrude Mesh on edges) and their tips raised along the skin's
-  unit vertex normals by ``Fin Length``, kept as separate strips; ``scuttle_fin`` is 0 at a fin's root and 1 at its tip.
+* fins: the chosen edges extruded (Extrude Mesh on edges) and their tips raised along the
+  skin's unit vertex normals by ``Fin Length``, kept as separate strips; ``scuttle_fin`` is 0 at
+  a fin's root and 1 at its tip.
 
-Every point of the shells and fins also carries ``scuttle_root``, its place on the skin, so a strand
-keeps its place from shell to shell and along a fin. The shell shader draws Voronoi strand sites
+Every point of the shells and fins also carries ``scuttle_root``, its place on the skin, so a
+strand keeps its place from shell to shell and along a fin. The shell shader draws Voronoi strand sites
 (sparse through Coverage, thick through Thickness, kinked through a noise offset that grows with
 height); alpha falls and brightness rises with ``scuttle_shell``. The fin shader draws the same
 strands along the fin and fades them with |cos| of the angle between the fin's normal and the view:
@@ -198,10 +199,10 @@ def geometry_group() -> bpy.types.NodeTree:
     chosen = _math(t, "MULTIPLY", chosen, _out(gin, "Fins"), 5, 4)
     # the skin's unit vertex normals, captured before extrusion (its own Offset would average
     # edge normals, shortening fins at corners); the new tip points inherit them
-    along = t.node("GeometryNodeCaptureAttribute", 5, 1, data_type="FLOAT_VECTOR",
-                   domain="POINT")
+    along, along_in, along_out = compat.new_capture_node(group, "FLOAT_VECTOR", "POINT")
+    along.location = (5 * 220.0, -170.0)
     t.link(_out(root, "Geometry"), along.inputs[0])
-    t.link(_out(normal, "Normal"), along.inputs[1])
+    t.link(_out(normal, "Normal"), along_in)
     extrude = t.node("GeometryNodeExtrudeMesh", 6, 2, mode="EDGES")
     t.link(along.outputs[0], _in(extrude, "Mesh"))
     t.link(chosen, _in(extrude, "Selection"))
@@ -214,7 +215,7 @@ def geometry_group() -> bpy.types.NodeTree:
     bound = _math(t, "SUBTRACT", _out(size, "Point Count"), 0.5, 7, 7)
     t.link(bound, tip.node.inputs[1])
     raise_by = t.node("ShaderNodeVectorMath", 7, 4, operation="SCALE")
-    t.link(along.outputs[1], raise_by.inputs[0])
+    t.link(along_out, raise_by.inputs[0])
     t.link(_out(gin, "Fin Length"), _in(raise_by, "Scale"))
     raised = t.node("GeometryNodeSetPosition", 7, 3)
     t.link(_out(extrude, "Mesh"), _in(raised, "Geometry"))
@@ -395,9 +396,7 @@ def _material(name: str, group: bpy.types.NodeTree, values: dict) -> bpy.types.M
     for key, value in values.items():
         node.inputs[key].default_value = value
     # EEVEE: dithered transparency, both sides, transparent shadows
-    mat.blend_method = "HASHED"
-    mat.shadow_method = "HASHED"
-    mat.use_backface_culling = False
+    compat.use_dithered_transparency(mat)
     mat.diffuse_color = tuple(values["Color"])
     return mat
 

@@ -1,8 +1,8 @@
 """Fur presets for shells and fins (paper §3.1-3.3), as plain parameters.
 
-Shells are ``shells`` concentric copies of the skin pushed out along its smooth normals; shell k
-of N (k = 1..N) sits at ``k / N * shell_length`` and carries the attribute ``scuttle_shell`` = k / N
-(the skin itself has 0). Fins are strips ``fin_length`` high extruded along the normal from the
+Shells are ``shells`` concentric copies of the skin pushed out along its smooth normals; shell
+k of N (k = 1..N) sits at ``k / N * shell_length`` and carries the attribute ``scuttle_shell`` =
+k / N (the skin itself has 0). Fins are strips ``fin_length`` high extruded along the normal from the
 skin's edges (every edge, or only the legs' edges); their points carry ``scuttle_fin`` = 0 at the
 root and 1 at the tip. Lengths are in the skin's own units (metres at creature scale 1).
 """
@@ -62,7 +62,8 @@ def shell_values(shells: int) -> list[float]:
 # long thin legs, the house spider's 2.5 cm
 PRESETS = {
     "tarantula": FurPreset(
-        name="tarantula", label="Tarantula", description="thick coat of fine hair: shells and fins",
+        name="tarantula", label="Tarantula",
+        description="thick coat of fine hair: shells and fins",
         shells=8, shell_length=0.0022, fins=True, fin_length=0.003, fin_edges="ALL",
         color=(0.055, 0.038, 0.028), root_brightness=0.35, tip_brightness=1.9,
         density=2600.0, thickness=0.75, coverage=0.9, kink=0.35, kink_scale=900.0,
