@@ -58,38 +58,69 @@ static void half_sincos(const double *angles, int n, double *s, double *c)
     }
 }
 
-/* joint positions, world axes and the end effector for angles */
-static sc_vec3 chain_pose(const sc_model_leg *leg, sc_vec3 parent_pos, sc_quat parent_rot,
-                          double scale, const double *angles, sc_vec3 *joint_pos,
-                          sc_vec3 *joint_axis)
+/* a leg's problem in the frame of the coxa's parent, in the rig's units (world lengths over
+   scale): the chain then starts from a fixed first joint */
+typedef struct ik_task {
+    const sc_model_leg *leg;
+    const sc_ik_def *def;
+    sc_vec3 target;
+    int use_floor;
+    sc_vec3 floor_point, floor_normal;
+    double tolerance, lambda;
+} ik_task;
+
+/* joint positions, the rotations of their parents and the end effector for angles, in the
+   parent frame in rig units */
+static sc_vec3 chain_pose(const sc_model_leg *leg, const double *angles, sc_vec3 *joint_pos,
+                          sc_quat *joint_frame)
 {
-    sc_vec3 pos = parent_pos;
-    sc_quat rot = parent_rot;
     int n = leg->info.joint_count;
     double sines[SC_MAX_LEG_JOINTS], cosines[SC_MAX_LEG_JOINTS];
     half_sincos(angles, n, sines, cosines);
-    for (int j = 0; j < n; j++) {
-        const sc_model_joint *joint = &leg->joints[j];
-        pos = v3_madd(pos, quat_rotate(rot, leg->offsets[j]), scale);
+    /* rest_local R(axis_bone, a) = cos(a/2) rest_local + sin(a/2) rest_local (0, axis_bone) */
+#define SC_HINGE(j)                                                                                \
+    quat(cosines[j] * leg->rest_local[j].w + sines[j] * leg->joints[j].rest_axis.w,                \
+         cosines[j] * leg->rest_local[j].x + sines[j] * leg->joints[j].rest_axis.x,                \
+         cosines[j] * leg->rest_local[j].y + sines[j] * leg->joints[j].rest_axis.y,                \
+         cosines[j] * leg->rest_local[j].z + sines[j] * leg->joints[j].rest_axis.z)
+    /* the coxa sits at its rest place in the parent frame */
+    sc_vec3 pos = leg->offsets[0];
+    sc_quat rot = SC_HINGE(0);
+    if (joint_pos)
+        joint_pos[0] = pos;
+    if (joint_frame)
+        joint_frame[0] = quat_identity();
+    for (int j = 1; j < n; j++) {
+        pos = v3_add(pos, quat_rotate(rot, leg->offsets[j]));
         if (joint_pos)
             joint_pos[j] = pos;
-        /* the hinge turns about its own axis, so its world axis is the parent's view of it */
-        if (joint_axis)
-            joint_axis[j] = quat_rotate(rot, joint->axis_parent);
-        /* rest_local R(axis_bone, a) = cos(a/2) rest_local + sin(a/2) rest_local (0, axis_bone) */
-        double s = sines[j], c = cosines[j];
-        sc_quat r = leg->rest_local[j], d = joint->rest_axis;
-        rot = quat_mul(
-            rot, quat(c * r.w + s * d.w, c * r.x + s * d.x, c * r.y + s * d.y, c * r.z + s * d.z));
+        if (joint_frame)
+            joint_frame[j] = rot;
+        rot = quat_mul(rot, SC_HINGE(j));
     }
-    return v3_madd(pos, quat_rotate(rot, leg->offsets[n]), scale);
+#undef SC_HINGE
+    return v3_add(pos, quat_rotate(rot, leg->offsets[n]));
+}
+
+/* world axes of the hinges; a hinge turns about its own axis, so its parent's rotation gives it */
+static void chain_axes(const sc_model_leg *leg, const sc_quat *joint_frame, sc_vec3 *joint_axis)
+{
+    joint_axis[0] = leg->joints[0].axis_parent;
+    for (int j = 1; j < leg->info.joint_count; j++)
+        joint_axis[j] = quat_rotate(joint_frame[j], leg->joints[j].axis_parent);
+}
+
+/* a point of the parent frame in rig units to world */
+static sc_vec3 to_world(sc_vec3 p, sc_vec3 parent_pos, sc_quat parent_rot, double scale)
+{
+    return v3_madd(parent_pos, quat_rotate(parent_rot, p), scale);
 }
 
 sc_vec3 sc_ik_leg_end(const sc_model *model, int leg, const sc_vec3 *parent_position,
                       const sc_quat *parent_rotation, double scale, const double *angles)
 {
-    return chain_pose(&model->legs[leg], *parent_position, *parent_rotation, scale, angles, NULL,
-                      NULL);
+    sc_vec3 end = chain_pose(&model->legs[leg], angles, NULL, NULL);
+    return to_world(end, *parent_position, *parent_rotation, scale);
 }
 
 /* the inverse of the 3x3 matrix a by its adjugate; returns 0 when singular */
@@ -126,21 +157,25 @@ static double clamp(double v, double lo, double hi)
     return v < lo ? lo : (v > hi ? hi : v);
 }
 
-/* deepest joint past the coxa, or the foot, below the floor plane of def, or 0 */
-static double floor_depth(const sc_ik_def *def, const sc_vec3 *joint_pos, sc_vec3 end, int n)
+/* depth of a point below the floor plane of task (negative above it) */
+static double below_floor(const ik_task *task, sc_vec3 point)
+{
+    return -v3_dot(v3_sub(point, task->floor_point), task->floor_normal);
+}
+
+/* deepest joint past the coxa, or the foot, below the floor plane of task, or 0 */
+static double floor_depth(const ik_task *task, const sc_vec3 *joint_pos, sc_vec3 end, int n)
 {
     double deepest = 0;
-    for (int i = 1; def->use_floor && i <= n; i++) {
-        sc_vec3 point = i < n ? joint_pos[i] : end;
-        double depth = -v3_dot(v3_sub(point, def->floor_point), def->floor_normal);
+    for (int i = 1; task->use_floor && i <= n; i++) {
+        double depth = below_floor(task, i < n ? joint_pos[i] : end);
         if (depth > deepest)
             deepest = depth;
     }
     return deepest;
 }
 
-static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_quat parent_rot,
-                               double scale, sc_vec3 target, const sc_ik_def *def, double *angles);
+static sc_ik_result solve_from(const ik_task *task, sc_vec3 target, double *angles);
 
 sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *parent_position,
                           const sc_quat *parent_rotation, double scale, const sc_vec3 *target,
@@ -153,15 +188,25 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
         def = &defaults;
     const sc_model_leg *leg = &model->legs[leg_index];
     int n = leg->info.joint_count;
-    sc_ik_result result =
-        solve_from(leg, *parent_position, *parent_rotation, scale, *target, def, angles);
+    /* the problem in the parent frame, in rig units */
+    sc_quat to_parent = quat_conj(*parent_rotation);
+    ik_task task;
+    task.leg = leg;
+    task.def = def;
+    task.target = v3_scale(quat_rotate(to_parent, v3_sub(*target, *parent_position)), 1.0 / scale);
+    task.use_floor = def->use_floor;
+    task.floor_point =
+        v3_scale(quat_rotate(to_parent, v3_sub(def->floor_point, *parent_position)), 1.0 / scale);
+    task.floor_normal = quat_rotate(to_parent, def->floor_normal);
+    task.tolerance = def->tolerance * leg->info.length;
+    task.lambda = def->damping * leg->info.length;
+    double tolerance = task.tolerance;
+
+    sc_ik_result result = solve_from(&task, task.target, angles);
     /* a warm start can sit in a corner of the limits: try the rest pose and poses bent toward
        the limits; of the starts that reach the target keep the one nearest the rest pose,
        which keeps the knees up as the rig has them */
-    double tolerance = def->tolerance * leg->info.length * scale;
-    sc_vec3 coxa =
-        v3_add(*parent_position, quat_rotate(*parent_rotation, v3_scale(leg->offsets[0], scale)));
-    int within_reach = v3_dist(coxa, *target) < leg->info.length * scale;
+    int within_reach = v3_dist(leg->offsets[0], task.target) < leg->info.length;
     if (result.error > tolerance && within_reach) {
         double best_bend = 1e300;
         for (int start = 0; start < def->restarts; start++) {
@@ -174,8 +219,7 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
                 int up = pattern == 0 || (pattern == 2 && j % 2 == 0) || (pattern == 3 && j % 2);
                 fresh[j] = start == 0 ? 0.0 : depth * (up ? joint->upper : joint->lower);
             }
-            sc_ik_result retry =
-                solve_from(leg, *parent_position, *parent_rotation, scale, *target, def, fresh);
+            sc_ik_result retry = solve_from(&task, task.target, fresh);
             for (int j = 0; j < n; j++)
                 bend += fresh[j] * fresh[j];
             int reached = retry.error <= tolerance, had = result.error <= tolerance;
@@ -191,23 +235,23 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
     }
     /* a target out of reach never drags the foot into its surface: the foot settles on the
        surface nearest to where it got */
-    if (def->use_floor && result.error > tolerance) {
-        sc_vec3 end =
-            chain_pose(leg, *parent_position, *parent_rotation, scale, angles, NULL, NULL);
-        double below = -v3_dot(v3_sub(end, def->floor_point), def->floor_normal);
+    if (task.use_floor && result.error > tolerance) {
+        double below = below_floor(&task, result.end);
         if (below > tolerance) {
             double settled[SC_MAX_LEG_JOINTS];
             memcpy(settled, angles, sizeof settled);
-            sc_vec3 onto = v3_madd(end, def->floor_normal, below);
-            solve_from(leg, *parent_position, *parent_rotation, scale, onto, def, settled);
-            sc_vec3 now =
-                chain_pose(leg, *parent_position, *parent_rotation, scale, settled, NULL, NULL);
-            if (-v3_dot(v3_sub(now, def->floor_point), def->floor_normal) < below) {
+            sc_vec3 onto = v3_madd(result.end, task.floor_normal, below);
+            sc_vec3 now = solve_from(&task, onto, settled).end;
+            if (below_floor(&task, now) < below) {
                 memcpy(angles, settled, sizeof settled);
-                result.error = v3_dist(now, *target);
+                result.error = v3_dist(now, task.target);
+                result.end = now;
             }
         }
     }
+    /* back to world units */
+    result.error *= scale;
+    result.end = to_world(result.end, *parent_position, *parent_rotation, scale);
     if (out)
         *out = result;
     return SC_OK;
@@ -216,21 +260,22 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
 /* one damped least squares solve from the given angles; the answer is the first iterate within
    the tolerances, or else the best one seen (an iteration can overshoot: the floor push and the
    target may take turns, and the iterate an oscillation happens to end on is chance) */
-static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_quat parent_rot,
-                               double scale, sc_vec3 target, const sc_ik_def *def, double *angles)
+static sc_ik_result solve_from(const ik_task *task, sc_vec3 target, double *angles)
 {
+    const sc_model_leg *leg = task->leg;
+    const sc_ik_def *def = task->def;
     int n = leg->info.joint_count;
-    double length = leg->info.length * scale;
-    double lambda = def->damping * length;
-    double tolerance = def->tolerance * length;
+    double lambda = task->lambda;
+    double tolerance = task->tolerance;
     sc_vec3 joint_pos[SC_MAX_LEG_JOINTS], joint_axis[SC_MAX_LEG_JOINTS];
+    sc_quat joint_frame[SC_MAX_LEG_JOINTS];
     for (int j = 0; j < n; j++)
         angles[j] = clamp(isfinite(angles[j]) ? angles[j] : 0.0, leg->joints[j].lower,
                           leg->joints[j].upper);
 
-    sc_vec3 end = chain_pose(leg, parent_pos, parent_rot, scale, angles, joint_pos, joint_axis);
+    sc_vec3 end = chain_pose(leg, angles, joint_pos, joint_frame);
     sc_vec3 error = v3_sub(target, end);
-    double distance = v3_len(error), depth = floor_depth(def, joint_pos, end, n);
+    double distance = v3_len(error), depth = floor_depth(task, joint_pos, end, n);
     /* the best iterate so far by distance plus floor depth */
     double best_angles[SC_MAX_LEG_JOINTS], best_residual = distance + depth;
     double best_distance = distance;
@@ -241,6 +286,7 @@ static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_q
         /* jacobian columns; a joint held at a limit and pushed further drops out */
         sc_vec3 column[SC_MAX_LEG_JOINTS];
         double inv_weight[SC_MAX_LEG_JOINTS];
+        chain_axes(leg, joint_frame, joint_axis);
         for (int j = 0; j < n; j++) {
             const sc_model_joint *joint = &leg->joints[j];
             column[j] = v3_cross(joint_axis[j], v3_sub(end, joint_pos[j]));
@@ -268,27 +314,27 @@ static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_q
         if (!invert3(a, inv))
             break;
         /* a foot below the floor is asked back above it first */
-        sc_vec3 task = error;
-        if (def->use_floor) {
-            double below = -v3_dot(v3_sub(end, def->floor_point), def->floor_normal);
+        sc_vec3 goal = error;
+        if (task->use_floor) {
+            double below = below_floor(task, end);
             if (below > 0)
-                task = v3_madd(task, def->floor_normal, 2 * below);
+                goal = v3_madd(goal, task->floor_normal, 2 * below);
         }
-        sc_vec3 y = mul3(inv, task);
+        sc_vec3 y = mul3(inv, goal);
         /* pull toward rest projected on the null space: z - W^-1 J^T A^-1 J z */
         double z[SC_MAX_LEG_JOINTS];
         for (int j = 0; j < n; j++)
             z[j] = -def->rest_pull * angles[j] * inv_weight[j];
         /* joints below the floor plane rise, also through the null space */
-        if (def->use_floor && depth > 0) {
+        if (task->use_floor && depth > 0) {
             /* n . (axis x (p - joint)) = (p - joint) . (n x axis) */
             sc_vec3 lever[SC_MAX_LEG_JOINTS];
             for (int k = 0; k < n; k++)
-                lever[k] = v3_cross(def->floor_normal, joint_axis[k]);
+                lever[k] = v3_cross(task->floor_normal, joint_axis[k]);
             for (int i = 1; i <= n; i++) {
                 /* the joints past the coxa, and the foot itself */
                 sc_vec3 point = i < n ? joint_pos[i] : end;
-                double below = -v3_dot(v3_sub(point, def->floor_point), def->floor_normal);
+                double below = below_floor(task, point);
                 if (below <= 0)
                     continue;
                 double g[SC_MAX_LEG_JOINTS], norm = 0;
@@ -309,10 +355,10 @@ static sc_ik_result solve_from(const sc_model_leg *leg, sc_vec3 parent_pos, sc_q
             angles[j] = clamp(angles[j] + clamp(step, -0.5, 0.5), leg->joints[j].lower,
                               leg->joints[j].upper);
         }
-        end = chain_pose(leg, parent_pos, parent_rot, scale, angles, joint_pos, joint_axis);
+        end = chain_pose(leg, angles, joint_pos, joint_frame);
         error = v3_sub(target, end);
         distance = v3_len(error);
-        depth = floor_depth(def, joint_pos, end, n);
+        depth = floor_depth(task, joint_pos, end, n);
         converged = distance <= tolerance && depth <= tolerance;
         /* stop once iterations no longer help: the target is out of reach or blocked */
         double residual = distance + depth;

@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xa0b9d44ace83c62dULL},
-    {"Clang-Debug", 0xa0b9d44ace83c62dULL},
+    {"GNU-Release", 0xe02627850370d718ULL},
+    {"Clang-Debug", 0xe02627850370d718ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
