@@ -173,7 +173,149 @@ def stairs_scene() -> SceneGeometry:
                                      f"tread {STAIR_TREAD * 100:.0f} cm")
 
 
-SCENES = {"flat": flat_scene, "stairs": stairs_scene}
+def box(name: str, lo: tuple[float, float, float], hi: tuple[float, float, float],
+        inward: bool = False) -> MeshData:
+    """A closed axis-aligned box lo..hi; its faces point out of it (into it when inward)."""
+    corners = np.array([[hi[0] if k & 1 else lo[0], hi[1] if k & 2 else lo[1],
+                         hi[2] if k & 4 else lo[2]] for k in range(8)], dtype=np.float64)
+    # corners of each face, counter-clockwise seen from outside
+    faces = [(0, 4, 6, 2), (1, 3, 7, 5), (0, 1, 5, 4), (2, 6, 7, 3), (0, 2, 3, 1), (4, 5, 7, 6)]
+    tris: list[tuple[int, int, int]] = []
+    for a, b, c, d in faces:
+        if inward:
+            a, b, c, d = a, d, c, b
+        _quad(tris, a, b, c, d)
+    return MeshData(name, corners, np.array(tris, dtype=np.int32))
+
+
+def tube(name: str, path: np.ndarray, radius: float, sides: int = 12,
+         closed: bool = True) -> MeshData:
+    """A tube of radius around a polyline path (N, 3), its faces pointing outward; a closed path
+    joins its ends, an open one is capped."""
+    n = len(path)
+    ahead = np.roll(path, -1, axis=0) - np.roll(path, 1, axis=0)
+    if not closed:
+        ahead[0] = path[1] - path[0]
+        ahead[-1] = path[-1] - path[-2]
+    tangent = ahead / np.linalg.norm(ahead, axis=1, keepdims=True)
+    # a frame carried along the path (parallel transport), so the tube does not twist
+    normal = np.cross(tangent[0], [0.0, 0.0, 1.0] if abs(tangent[0][2]) < 0.9 else [1.0, 0.0, 0.0])
+    normals = np.empty_like(path)
+    for i in range(n):
+        normal = normal - np.dot(normal, tangent[i]) * tangent[i]
+        normal /= np.linalg.norm(normal)
+        normals[i] = normal
+    binormals = np.cross(tangent, normals)
+    angles = np.linspace(0.0, 2 * np.pi, sides, endpoint=False)
+    ring = (np.cos(angles)[None, :, None] * normals[:, None, :]
+            + np.sin(angles)[None, :, None] * binormals[:, None, :])
+    positions = (path[:, None, :] + radius * ring).reshape(-1, 3)
+    tris: list[tuple[int, int, int]] = []
+    segments = n if closed else n - 1
+    for i in range(segments):
+        j = (i + 1) % n
+        for k in range(sides):
+            m = (k + 1) % sides
+            _quad(tris, i * sides + k, i * sides + m, j * sides + m, j * sides + k)
+    if not closed:
+        caps = [len(positions), len(positions) + 1]
+        positions = np.vstack([positions, path[0], path[-1]])
+        for k in range(sides):
+            m = (k + 1) % sides
+            tris.append((caps[0], m, k))
+            tris.append((caps[1], (n - 1) * sides + k, (n - 1) * sides + m))
+    return MeshData(name, positions.astype(np.float64), np.array(tris, dtype=np.int32))
+
+
+def wall_scene() -> SceneGeometry:
+    """Ground and a wall 0.5 m high facing the creature 0.35 m ahead; the goal is on the wall."""
+    ground = grid("Ground", 4.0, 4.0, 8, 8)
+    wall = box("Wall", (0.35, -1.0, 0.0), (0.45, 1.0, 0.5))
+    return SceneGeometry("wall", [ground, wall], goal=(0.35, 0.0, 0.3),
+                         description="floor to wall (concave edge), goal 0.3 m up the wall")
+
+
+def box_room_scene() -> SceneGeometry:
+    """The inside of a closed room 1 m x 1 m x 0.5 m; the goal is on the ceiling."""
+    room = box("Room", (-0.5, -0.5, 0.0), (0.5, 0.5, 0.5), inward=True)
+    return SceneGeometry("box_room", [room], start=(-0.2, 0.0, 0.0), goal=(0.2, 0.0, 0.5),
+                         description="floor, wall and ceiling of a closed room")
+
+
+def table_scene() -> SceneGeometry:
+    """A table top 0.3 m high on the ground; the creature starts on it, the goal is on its side
+    below the edge (a precipice and a convex 90 degree edge)."""
+    ground = grid("Ground", 4.0, 4.0, 8, 8)
+    table = box("Table", (-0.3, -0.3, 0.0), (0.3, 0.3, 0.3))
+    return SceneGeometry("table", [ground, table], start=(0.0, 0.0, 0.3),
+                         goal=(0.3, 0.0, 0.15), description="over a table edge onto its side")
+
+
+def pole_scene() -> SceneGeometry:
+    """Ground with a pole 3 cm across and 1 m tall 0.25 m ahead; the goal is up the pole."""
+    ground = grid("Ground", 4.0, 4.0, 8, 8)
+    axis = np.stack([np.full(21, 0.25), np.zeros(21), np.linspace(0.0, 1.0, 21)], axis=1)
+    pole = tube("Pole", axis, 0.015, sides=16, closed=False)
+    return SceneGeometry("pole", [ground, pole], goal=(0.25 - 0.015, 0.0, 0.5),
+                         description="a thin vertical cylinder")
+
+
+def torus_knot_points(p: int = 2, q: int = 3, radius: float = 0.3, samples: int = 240) -> np.ndarray:
+    """Centre line of a (p, q) torus knot of the given size, z raised so it clears the origin."""
+    t = np.linspace(0.0, 2 * np.pi, samples, endpoint=False)
+    r = radius * (2 + np.cos(q * t)) / 3
+    return np.stack([r * np.cos(p * t), r * np.sin(p * t),
+                     0.5 + radius * np.sin(q * t) / 3], axis=1)
+
+
+def torus_knot_scene() -> SceneGeometry:
+    """A (2, 3) torus knot tube 6 cm across, floating; the creature walks along it (paper Fig. 7)."""
+    path = torus_knot_points()
+    knot = tube("TorusKnot", path, 0.03, sides=16)
+    # start on top of the tube at the first sample, the goal a third of the way along
+    start = tuple(path[0] + np.array([0.0, 0.0, 0.03]))
+    goal = tuple(path[len(path) // 3] + np.array([0.0, 0.0, 0.03]))
+    return SceneGeometry("torus_knot", [knot], start=start, goal=goal,
+                         description="a (2, 3) torus knot tube, 6 cm thick")
+
+
+def rubble_scene(seed: int = 11) -> SceneGeometry:
+    """Ground strewn with 40 tilted blocks 2-8 cm across over 1.5 m ahead (deterministic)."""
+    rng = np.random.default_rng(seed)
+    meshes = [grid("Ground", 4.0, 4.0, 8, 8)]
+    for k in range(40):
+        size = rng.uniform(0.02, 0.08, 3)
+        size[2] *= 0.6
+        centre = np.array([rng.uniform(0.2, 1.5), rng.uniform(-0.3, 0.3), 0.0])
+        block = box(f"Rock{k:02d}", tuple(-size / 2), tuple(size / 2))
+        # a random tilt and turn, then sunk so that it rests on the ground
+        a, b, c = rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4), rng.uniform(0, np.pi)
+        rx = np.array([[1, 0, 0], [0, np.cos(a), -np.sin(a)], [0, np.sin(a), np.cos(a)]])
+        ry = np.array([[np.cos(b), 0, np.sin(b)], [0, 1, 0], [-np.sin(b), 0, np.cos(b)]])
+        rz = np.array([[np.cos(c), -np.sin(c), 0], [np.sin(c), np.cos(c), 0], [0, 0, 1]])
+        points = block.positions @ (rz @ ry @ rx).T
+        points[:, 2] -= points[:, 2].min() + 0.3 * size[2]
+        block.positions = points + centre
+        meshes.append(block)
+    return SceneGeometry("rubble", meshes, goal=(1.7, 0.0, 0.0),
+                         description="40 tilted blocks over 1.5 m of ground")
+
+
+def stairs_down_scene() -> SceneGeometry:
+    """The stairs scene walked down: start on the top landing, the goal on the ground below."""
+    geometry = stairs_scene()
+    top = STAIR_COUNT * STAIR_RISER
+    geometry.name = "stairs_down"
+    geometry.start = (geometry.goal[0] + 0.1, 0.0, top)
+    geometry.heading = 180.0
+    geometry.goal = (0.0, 0.0, 0.0)
+    geometry.description = "down the staircase from its top landing"
+    return geometry
+
+
+SCENES = {"flat": flat_scene, "stairs": stairs_scene, "stairs_down": stairs_down_scene,
+          "wall": wall_scene, "box_room": box_room_scene, "table": table_scene,
+          "pole": pole_scene, "torus_knot": torus_knot_scene, "rubble": rubble_scene}
 
 
 def scene(name: str) -> SceneGeometry:
