@@ -99,10 +99,11 @@ test_python() {
 
 test_blender() {
     echo "== Blender add-on tests (pytest inside blender -b)"
-    blender -b --factory-startup --python-exit-code 1 -P tests/blender/run.py -- -m "not open"
     echo "== open Blender acceptance tests (reported, not gating)"
     blender -b --factory-startup --python-exit-code 1 -P tests/blender/run.py -- -m open ||
         echo "== open Blender acceptance tests: not met yet"
+    echo "== Blender add-on tests (gating)"
+    blender -b --factory-startup --python-exit-code 1 -P tests/blender/run.py -- -m "not open"
 }
 
 demo_blender() {
