@@ -21,8 +21,29 @@ sc_ik_def sc_default_ik_def(void)
     return def;
 }
 
-/* sines and cosines of half of each of n angles: Taylor polynomials where every half-angle is
-   within 0.8 rad (the terms left out are below 1.3e-19), the C library otherwise */
+/* Taylor coefficients of sin(h) / h and cos(h) in powers of h^2 */
+static const double SIN_TERMS[9] = {1.0,
+                                    -1 / 6.0,
+                                    1 / 120.0,
+                                    -1 / 5040.0,
+                                    1 / 362880.0,
+                                    -1 / 39916800.0,
+                                    1 / 6227020800.0,
+                                    -1 / 1307674368000.0,
+                                    1 / 355687428096000.0};
+static const double COS_TERMS[10] = {1.0,
+                                     -1 / 2.0,
+                                     1 / 24.0,
+                                     -1 / 720.0,
+                                     1 / 40320.0,
+                                     -1 / 3628800.0,
+                                     1 / 479001600.0,
+                                     -1 / 87178291200.0,
+                                     1 / 20922789888000.0,
+                                     -1 / 6402373705728000.0};
+
+/* sines and cosines of half of each of n angles: the Taylor polynomials above where every
+   half-angle is within 0.8 rad (the terms left out are below 1.3e-19), the C library otherwise */
 static void half_sincos(const double *angles, int n, double *s, double *c)
 {
     int small = 1;
@@ -36,25 +57,13 @@ static void half_sincos(const double *angles, int n, double *s, double *c)
         return;
     }
     for (int j = 0; j < n; j++) {
-        double h = 0.5 * angles[j], t = h * h;
-        s[j] =
-            h *
-            (1 + t * (-1 / 6.0 +
-                      t * (1 / 120.0 + t * (-1 / 5040.0 +
-                                            t * (1 / 362880.0 +
-                                                 t * (-1 / 39916800.0 +
-                                                      t * (1 / 6227020800.0 +
-                                                           t * (-1 / 1307674368000.0 +
-                                                                t * (1 / 355687428096000.0)))))))));
-        c[j] = 1 + t * (-1 / 2.0 +
-                        t * (1 / 24.0 +
-                             t * (-1 / 720.0 +
-                                  t * (1 / 40320.0 +
-                                       t * (-1 / 3628800.0 +
-                                            t * (1 / 479001600.0 +
-                                                 t * (-1 / 87178291200.0 +
-                                                      t * (1 / 20922789888000.0 +
-                                                           t * (-1 / 6402373705728000.0)))))))));
+        double h = 0.5 * angles[j], t = h * h, ps = SIN_TERMS[8], pc = COS_TERMS[9];
+        for (int k = 7; k >= 0; k--)
+            ps = SIN_TERMS[k] + t * ps;
+        for (int k = 8; k >= 0; k--)
+            pc = COS_TERMS[k] + t * pc;
+        s[j] = h * ps;
+        c[j] = pc;
     }
 }
 
@@ -69,6 +78,14 @@ typedef struct ik_task {
     double tolerance, lambda;
 } ik_task;
 
+/* rotation of joint j relative to its parent for the half-angle's sine s and cosine c:
+   rest_local R(axis_bone, a) = cos(a/2) rest_local + sin(a/2) rest_local (0, axis_bone) */
+static inline sc_quat hinge(const sc_model_leg *leg, int j, double s, double c)
+{
+    sc_quat r = leg->rest_local[j], d = leg->joints[j].rest_axis;
+    return quat(c * r.w + s * d.w, c * r.x + s * d.x, c * r.y + s * d.y, c * r.z + s * d.z);
+}
+
 /* joint positions, the rotations of their parents and the end effector for angles, in the
    parent frame in rig units */
 static sc_vec3 chain_pose(const sc_model_leg *leg, const double *angles, sc_vec3 *joint_pos,
@@ -77,15 +94,9 @@ static sc_vec3 chain_pose(const sc_model_leg *leg, const double *angles, sc_vec3
     int n = leg->info.joint_count;
     double sines[SC_MAX_LEG_JOINTS], cosines[SC_MAX_LEG_JOINTS];
     half_sincos(angles, n, sines, cosines);
-    /* rest_local R(axis_bone, a) = cos(a/2) rest_local + sin(a/2) rest_local (0, axis_bone) */
-#define SC_HINGE(j)                                                                                \
-    quat(cosines[j] * leg->rest_local[j].w + sines[j] * leg->joints[j].rest_axis.w,                \
-         cosines[j] * leg->rest_local[j].x + sines[j] * leg->joints[j].rest_axis.x,                \
-         cosines[j] * leg->rest_local[j].y + sines[j] * leg->joints[j].rest_axis.y,                \
-         cosines[j] * leg->rest_local[j].z + sines[j] * leg->joints[j].rest_axis.z)
     /* the coxa sits at its rest place in the parent frame */
     sc_vec3 pos = leg->offsets[0];
-    sc_quat rot = SC_HINGE(0);
+    sc_quat rot = hinge(leg, 0, sines[0], cosines[0]);
     if (joint_pos)
         joint_pos[0] = pos;
     if (joint_frame)
@@ -96,9 +107,8 @@ static sc_vec3 chain_pose(const sc_model_leg *leg, const double *angles, sc_vec3
             joint_pos[j] = pos;
         if (joint_frame)
             joint_frame[j] = rot;
-        rot = quat_mul(rot, SC_HINGE(j));
+        rot = quat_mul(rot, hinge(leg, j, sines[j], cosines[j]));
     }
-#undef SC_HINGE
     return v3_add(pos, quat_rotate(rot, leg->offsets[n]));
 }
 
