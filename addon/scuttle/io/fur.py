@@ -70,10 +70,10 @@ PRESETS = {
         alpha_falloff=0.75, fin_density=1800.0, fin_coverage=0.6, fin_fade=1.0),
     "huntsman": FurPreset(
         name="huntsman", label="Huntsman", description="sparse bristles on the legs: fins only",
-        shells=0, shell_length=0.0, fins=True, fin_length=0.0035, fin_edges="LEGS",
+        shells=0, shell_length=0.0, fins=True, fin_length=0.004, fin_edges="LEGS",
         color=(0.22, 0.15, 0.08), root_brightness=0.5, tip_brightness=1.4,
-        density=900.0, thickness=0.3, coverage=0.35, kink=0.05, kink_scale=300.0,
-        alpha_falloff=0.5, fin_density=700.0, fin_coverage=0.3, fin_fade=1.5),
+        density=900.0, thickness=0.5, coverage=0.35, kink=0.05, kink_scale=300.0,
+        alpha_falloff=0.5, fin_density=450.0, fin_coverage=0.4, fin_fade=1.0),
     "house_spider": FurPreset(
         name="house_spider", label="House Spider",
         description="short fine coat and leg bristles: a few shells, fins on the legs",
