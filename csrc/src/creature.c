@@ -771,6 +771,13 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
         def.use_floor = 1;
         def.floor_point = c->legs[i].contact;
         def.floor_normal = c->legs[i].normal;
+        /* warm start where the joints are heading: last frame's change carried on */
+        double *angles = c->legs[i].angles;
+        for (int j = 0; j < leg->info.joint_count; j++) {
+            double last = angles[j];
+            angles[j] += angles[j] - c->legs[i].previous_angles[j];
+            c->legs[i].previous_angles[j] = last;
+        }
         sc_ik_result result;
         sc_ik_solve_leg(m, i, &parent_pos, &parent_rot, c->scale, &target, &def, c->legs[i].angles,
                         &result);

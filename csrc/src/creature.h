@@ -13,44 +13,45 @@
 typedef struct sc_leg_sim {
     sc_leg_state state;
     int flags;
-    int body;               /* physics handle of the target-node sphere */
-    int pending;            /* the gait or a reflex asked this leg to step */
-    int unreachable;        /* the last IK solve could not put the foot on its target */
-    sc_vec3 shortfall;      /* target minus the foot the last IK solve reached, world */
-    sc_vec3 contact;        /* last contact point (foot on the surface) */
-    sc_vec3 normal;         /* surface normal there */
-    sc_vec3 previous;       /* target centre before the current substep */
+    int body;          /* physics handle of the target-node sphere */
+    int pending;       /* the gait or a reflex asked this leg to step */
+    int unreachable;   /* the last IK solve could not put the foot on its target */
+    sc_vec3 shortfall; /* target minus the foot the last IK solve reached, world */
+    sc_vec3 contact;   /* last contact point (foot on the surface) */
+    sc_vec3 normal;    /* surface normal there */
+    sc_vec3 previous;  /* target centre before the current substep */
     /* the current stride */
     sc_stride_path path;
-    sc_vec3 origin;         /* target centre at lift-off */
-    sc_vec3 direction;      /* unit step direction on the surface (vDirection) */
-    sc_vec3 lift;           /* fixed lift direction of a Bezier stride; zero: the body's up */
-    double length, height;  /* scale of the path's x and y, metres */
+    sc_vec3 origin;        /* target centre at lift-off */
+    sc_vec3 direction;     /* unit step direction on the surface (vDirection) */
+    sc_vec3 lift;          /* fixed lift direction of a Bezier stride; zero: the body's up */
+    double length, height; /* scale of the path's x and y, metres */
     double duration, elapsed;
-    double phase;           /* elapsed / duration now, or at the strike that anchored the leg */
-    int touched;            /* struck early: resting on touch_point until the swing may end */
+    double phase; /* elapsed / duration now, or at the strike that anchored the leg */
+    int touched;  /* struck early: resting on touch_point until the swing may end */
     sc_vec3 touch_point, touch_normal;
-    int search_probe;       /* search reflex: probes tried so far */
-    double angles[SC_MAX_LEG_JOINTS]; /* IK state, radians relative to rest */
+    int search_probe;                          /* search reflex: probes tried so far */
+    double angles[SC_MAX_LEG_JOINTS];          /* IK state, radians relative to rest */
+    double previous_angles[SC_MAX_LEG_JOINTS]; /* the IK's answer a frame earlier */
 } sc_leg_sim;
 
 /* one creature instance: the per-take state for a shared model */
 typedef struct sc_creature {
     const sc_model *model;
     double scale;
-    double time_scale;     /* durations scale with sqrt(scale) (dynamic similarity) */
+    double time_scale; /* durations scale with sqrt(scale) (dynamic similarity) */
     uint64_t rng;
-    int body;              /* physics handle of the body */
+    int body; /* physics handle of the body */
     sc_steering steering;
     sc_vec3 desired_velocity;
     sc_gait_table gait;
-    double gait_clock;     /* phase of the gait cycle in [0, 1) */
-    double step_duration;  /* current full stride path duration, seconds */
+    double gait_clock;    /* phase of the gait cycle in [0, 1) */
+    double step_duration; /* current full stride path duration, seconds */
     double foot_radius;
     double mass;
-    sc_vec3 target_up;     /* orientation module: up the anchored feet ask for */
-    sc_vec3 heading;       /* the last steering direction on the surface */
-    int orient_accurate;   /* 1 when the last update used the weighted plane fit */
+    sc_vec3 target_up;   /* orientation module: up the anchored feet ask for */
+    sc_vec3 heading;     /* the last steering direction on the surface */
+    int orient_accurate; /* 1 when the last update used the weighted plane fit */
     sc_leg_sim legs[SC_MAX_LEGS];
     double *bone_rotations; /* [4 * bone_count], refreshed by sc_creature_solve_pose */
 } sc_creature;
