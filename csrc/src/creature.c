@@ -33,6 +33,8 @@
 #define CRAMP_LIMIT 0.4
 /* ... or when IK leaves its foot this share of the leg's length off the target */
 #define UNREACHABLE_SHARE 0.002
+/* ... and a planted foot IK leaves farther than this share off its contact lets go */
+#define RELEASE_SHARE 0.01
 
 double sc_creature_random(sc_creature *c)
 {
@@ -783,6 +785,17 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
                         &result);
         c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
         c->legs[i].shortfall = v3_sub(target, result.end);
+        /* limb integrity: a planted foot the leg can no longer hold lets go where it is and
+           steps again rather than slide, as long as half the feet stay planted */
+        if (c->legs[i].state == SC_LEG_STANCE &&
+            result.error > RELEASE_SHARE * leg->info.length * c->scale &&
+            (anchored_count(c) - 1) * 2 >= m->leg_count) {
+            sc_physics_set_position(env->physics, c->legs[i].body,
+                                    v3_madd(result.end, c->legs[i].normal, c->foot_radius));
+            c->legs[i].contact = result.end;
+            start_stride(c, env, i, position, rotation,
+                         m->attributes.init_duration * c->time_scale);
+        }
         for (int j = 0; j < leg->info.joint_count; j++) {
             sc_quat q = quat_axis_angle(leg->joints[j].axis_bone, c->legs[i].angles[j]);
             double *out = c->bone_rotations + 4 * leg->joints[j].bone;

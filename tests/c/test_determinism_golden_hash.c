@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x9e9fdee23dfe2bd7ULL},
-    {"Clang-Debug", 0x9e9fdee23dfe2bd7ULL},
+    {"GNU-Release", 0x9bd88a4847ee3766ULL},
+    {"Clang-Debug", 0x9bd88a4847ee3766ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
