@@ -60,7 +60,8 @@ def _parser() -> argparse.ArgumentParser:
     bake.add_argument("--rig", help="PATH.skeleton.xml (or a rig name from rigs/) to import first")
     bake.add_argument("--armature", help="name of the creature's armature in the .blend")
     bake.add_argument("--preset", help="attributes preset: NAME (presets/ or your folder) or PATH")
-    bake.add_argument("--scene", help="built-in scene when no .blend is opened: flat, stairs")
+    bake.add_argument("--scene", help="built-in scene when no .blend is opened: flat, stairs, "
+                      "stairs_down, wall, box_room, table, pole, torus_knot, rubble")
     bake.add_argument("--environment", help="collection whose meshes are walked on")
     bake.add_argument("--start", help="X,Y,Z near which the creature starts standing")
     bake.add_argument("--heading", type=float, help="start heading in degrees about the surface "
@@ -292,7 +293,7 @@ def cmd_bake(args) -> int:
     if args.scene and bpy.data.filepath:
         raise CliError(f"--scene builds a scene in an empty file, but {bpy.data.filepath} is open")
     if not args.scene and not bpy.data.filepath:
-        raise CliError("nothing to walk on: open a .blend or give --scene flat|stairs")
+        raise CliError("nothing to walk on: open a .blend or give --scene NAME (flat, stairs, ...)")
 
     # the scene and the creature
     geometry = None

@@ -74,7 +74,7 @@ def test_stairs_geometry():
 
 def test_scenes_by_name():
     assert {s.name for s in (scenes.scene("flat"), scenes.scene("stairs"))} == {"flat", "stairs"}
-    with pytest.raises(ValueError, match="known: flat, stairs"):
+    with pytest.raises(ValueError, match="known: .*flat.*stairs"):
         scenes.scene("moon")
     stairs = scenes.stairs_scene()
     assert stairs.goal[2] == pytest.approx(scenes.STAIR_COUNT * scenes.STAIR_RISER)
