@@ -48,6 +48,14 @@ class _ScuttlePanel:
     bl_category = "Scuttle"
 
 
+class _CreaturePanel(_ScuttlePanel):
+    """A sub-panel shown only while a creature (an armature) is selected."""
+
+    @classmethod
+    def poll(cls, context):
+        return _creature(context) is not None
+
+
 class SCUTTLE_PT_main(_ScuttlePanel, bpy.types.Panel):
     bl_idname = "SCUTTLE_PT_main"
     bl_label = "Scuttle"
@@ -71,14 +79,11 @@ class SCUTTLE_PT_main(_ScuttlePanel, bpy.types.Panel):
         col.operator("scuttle.bake", text="Bake Walk", icon="RENDER_ANIMATION")
 
 
-class SCUTTLE_PT_attributes(_ScuttlePanel, bpy.types.Panel):
+class SCUTTLE_PT_attributes(_CreaturePanel, bpy.types.Panel):
     bl_idname = "SCUTTLE_PT_attributes"
     bl_label = "Attributes"
     bl_parent_id = "SCUTTLE_PT_main"
 
-    @classmethod
-    def poll(cls, context):
-        return _creature(context) is not None
 
     def draw(self, context):
         layout = self.layout
@@ -94,15 +99,12 @@ class SCUTTLE_PT_attributes(_ScuttlePanel, bpy.types.Panel):
             layout.prop(settings, field.prop)
 
 
-class SCUTTLE_PT_legs(_ScuttlePanel, bpy.types.Panel):
+class SCUTTLE_PT_legs(_CreaturePanel, bpy.types.Panel):
     bl_idname = "SCUTTLE_PT_legs"
     bl_label = "Legs"
     bl_parent_id = "SCUTTLE_PT_main"
     bl_options = {"DEFAULT_CLOSED"}
 
-    @classmethod
-    def poll(cls, context):
-        return _creature(context) is not None
 
     def draw(self, context):
         layout = self.layout
@@ -138,14 +140,11 @@ class SCUTTLE_PT_legs(_ScuttlePanel, bpy.types.Panel):
                     sub.prop(joint, "stiffness")
 
 
-class SCUTTLE_PT_environment(_ScuttlePanel, bpy.types.Panel):
+class SCUTTLE_PT_environment(_CreaturePanel, bpy.types.Panel):
     bl_idname = "SCUTTLE_PT_environment"
     bl_label = "Environment & Steering"
     bl_parent_id = "SCUTTLE_PT_main"
 
-    @classmethod
-    def poll(cls, context):
-        return _creature(context) is not None
 
     def draw(self, context):
         layout = self.layout
@@ -171,14 +170,11 @@ class SCUTTLE_PT_environment(_ScuttlePanel, bpy.types.Panel):
             layout.prop(settings, "heading")
 
 
-class SCUTTLE_PT_bake(_ScuttlePanel, bpy.types.Panel):
+class SCUTTLE_PT_bake(_CreaturePanel, bpy.types.Panel):
     bl_idname = "SCUTTLE_PT_bake"
     bl_label = "Frames, Seed & Takes"
     bl_parent_id = "SCUTTLE_PT_main"
 
-    @classmethod
-    def poll(cls, context):
-        return _creature(context) is not None
 
     def draw(self, context):
         layout = self.layout
@@ -208,15 +204,12 @@ class SCUTTLE_PT_bake(_ScuttlePanel, bpy.types.Panel):
                 op.take = action.name
 
 
-class SCUTTLE_PT_fur(_ScuttlePanel, bpy.types.Panel):
+class SCUTTLE_PT_fur(_CreaturePanel, bpy.types.Panel):
     bl_idname = "SCUTTLE_PT_fur"
     bl_label = "Fur"
     bl_parent_id = "SCUTTLE_PT_main"
     bl_options = {"DEFAULT_CLOSED"}
 
-    @classmethod
-    def poll(cls, context):
-        return _creature(context) is not None
 
     def draw(self, context):
         from ..io import fur as fur_io
