@@ -36,22 +36,27 @@ def _dress_environment(armature: bpy.types.Object) -> None:
             obj.data.materials.append(stone if "stair" in obj.name.lower() else floor)
 
 
-def _lights(scene: bpy.types.Scene) -> None:
+def world_and_sun(scene: bpy.types.Scene, sky: tuple, strength: float, sun_name: str,
+                  energy: float, angle_deg: float, rotation_deg: tuple) -> None:
+    """Gives scene a plain sky world (created if missing) and a sun named sun_name (added once)."""
     if scene.world is None:
         scene.world = bpy.data.worlds.new("Scuttle World")
-    world = scene.world
-    world.use_nodes = True
-    background = world.node_tree.nodes.get("Background")
+    scene.world.use_nodes = True
+    background = scene.world.node_tree.nodes.get("Background")
     if background is not None:
-        background.inputs["Color"].default_value = (0.55, 0.62, 0.72, 1.0)
-        background.inputs["Strength"].default_value = 0.35
-    if "Scuttle Sun" not in bpy.data.objects:
-        sun = bpy.data.lights.new("Scuttle Sun", "SUN")
-        sun.energy = 2.5
-        sun.angle = math.radians(8.0)
-        obj = bpy.data.objects.new("Scuttle Sun", sun)
-        obj.rotation_euler = (math.radians(40), math.radians(-15), math.radians(-35))
+        background.inputs["Color"].default_value = sky
+        background.inputs["Strength"].default_value = strength
+    if sun_name not in bpy.data.objects:
+        sun = bpy.data.lights.new(sun_name, "SUN")
+        sun.energy = energy
+        sun.angle = math.radians(angle_deg)
+        obj = bpy.data.objects.new(sun_name, sun)
+        obj.rotation_euler = tuple(math.radians(a) for a in rotation_deg)
         scene.collection.objects.link(obj)
+
+
+def _lights(scene: bpy.types.Scene) -> None:
+    world_and_sun(scene, (0.55, 0.62, 0.72, 1.0), 0.35, "Scuttle Sun", 2.5, 8.0, (40, -15, -35))
 
 
 def _root_world(armature: bpy.types.Object) -> Vector:

@@ -21,7 +21,6 @@ opaque when the fin faces the camera (at the silhouette), transparent when seen 
 
 from __future__ import annotations
 
-import math
 import os
 import tempfile
 import time
@@ -597,20 +596,9 @@ def render_comparison(context: bpy.types.Context, obj: bpy.types.Object, out_pat
     (how much of the frame the creature covers)."""
     scene = context.scene
     _render_setup(scene, width, height, samples)
-    if scene.world is None:
-        scene.world = bpy.data.worlds.new("Scuttle World")
-    scene.world.use_nodes = True
-    background = scene.world.node_tree.nodes.get("Background")
-    if background is not None:
-        background.inputs["Color"].default_value = (0.6, 0.62, 0.66, 1.0)
-        background.inputs["Strength"].default_value = 0.6
-    if "Scuttle Fur Key" not in bpy.data.objects:
-        light = bpy.data.lights.new("Scuttle Fur Key", "SUN")
-        light.energy = 3.0
-        light.angle = math.radians(10.0)
-        key = bpy.data.objects.new("Scuttle Fur Key", light)
-        key.rotation_euler = (math.radians(45), math.radians(10), math.radians(-30))
-        scene.collection.objects.link(key)
+    from .contact_sheet import world_and_sun
+
+    world_and_sun(scene, (0.6, 0.62, 0.66, 1.0), 0.6, "Scuttle Fur Key", 3.0, 10.0, (45, 10, -30))
     # a camera in front of, above and to the left of the creature
     corners = [obj.matrix_world @ Vector(c) for c in obj.bound_box]
     centre = sum(corners, Vector()) / 8.0
