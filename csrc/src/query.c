@@ -211,7 +211,9 @@ static bool nearest_callback(struct RTCPointQueryFunctionArguments *args)
     r->distance = d;
     r->point = q;
     r->normal = v3_norm(v3_cross(v3_sub(b, a), v3_sub(c, a)));
-    if (v3_dot(r->normal, v3_sub(r->p, q)) < 0)
+    /* face the query point; a point on the surface itself keeps the winding's side */
+    double on_surface = 1e-6 * (1.0 + v3_len(r->p));
+    if (d > on_surface && v3_dot(r->normal, v3_sub(r->p, q)) < 0)
         r->normal = v3_scale(r->normal, -1);
     r->found = 1;
     args->query->radius = (float)d;

@@ -23,9 +23,18 @@ sc_vec3 sc_steer_desired_velocity(const sc_creature *c, sc_vec3 position, sc_qua
             speed = 0;
         else if (distance < 3 * radius)
             speed *= (distance - radius) / (2 * radius);
-        /* seek along the surface plane; a goal straight above leads toward the nearest wall */
+        /* seek along the surface plane; a goal farther off the plane than along it lies past
+         * an edge or up a wall: keep walking ahead, leaning toward its side, until the surface
+         * turns toward it */
         sc_vec3 along = v3_reject(to_goal, up);
-        wanted = v3_scale(v3_norm(along), speed);
+        double ratio = v3_len(along) / fmax(fabs(v3_dot(to_goal, up)), 1e-12);
+        sc_vec3 along_dir = v3_norm(along);
+        if (ratio < 1.0) {
+            sc_vec3 ahead = v3_norm(v3_reject(quat_rotate(rotation, v3(1, 0, 0)), up));
+            sc_vec3 side = v3_reject(along_dir, ahead);
+            along_dir = v3_norm(v3_add(ahead, v3_scale(side, ratio)));
+        }
+        wanted = v3_scale(along_dir, speed);
     }
     double speed = v3_len(wanted);
     if (speed > max_speed)
