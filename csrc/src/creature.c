@@ -746,53 +746,92 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
     }
 }
 
+/* solves leg's IK for the body at position and rotation from a warm start; returns the error */
+static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_vec3 position,
+                        sc_quat rotation)
+{
+    const sc_model_leg *leg = &c->model->legs[i];
+    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    sc_vec3 parent_pos;
+    sc_quat parent_rot;
+    leg_parent(c, i, position, rotation, &parent_pos, &parent_rot);
+    sc_vec3 target = foot_of(c, env, i, up);
+    /* a swinging foot is only asked for what the leg can reach */
+    if (c->legs[i].state != SC_LEG_STANCE) {
+        sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(leg->coxa_body, c->scale)));
+        sc_vec3 out = v3_sub(target, coxa);
+        double most = RESIST_SHARE * leg->reach * c->scale;
+        if (v3_len(out) > most)
+            target = v3_madd(coxa, v3_norm(out), most);
+    }
+    /* the knees stay above the surface the foot stands on (or last stood on) */
+    sc_ik_def def = sc_default_ik_def();
+    def.use_floor = 1;
+    def.floor_point = c->legs[i].contact;
+    def.floor_normal = c->legs[i].normal;
+    /* warm start where the joints are heading: last frame's change carried on */
+    double *angles = c->legs[i].angles;
+    for (int j = 0; j < leg->info.joint_count; j++) {
+        double last = angles[j];
+        angles[j] += angles[j] - c->legs[i].previous_angles[j];
+        c->legs[i].previous_angles[j] = last;
+    }
+    sc_ik_result result;
+    sc_ik_solve_leg(c->model, i, &parent_pos, &parent_rot, c->scale, &target, &def, angles,
+                    &result);
+    c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
+    c->legs[i].shortfall = v3_sub(target, result.end);
+    return result.error;
+}
+
 void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
 {
     const sc_model *m = c->model;
+    int n = m->leg_count;
     sc_vec3 position;
     sc_quat rotation;
     sc_creature_body(c, env, &position, &rotation);
-    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
-    sc_ik_def def = sc_default_ik_def();
-    for (int i = 0; i < m->leg_count; i++) {
+    double angles[SC_MAX_LEGS][SC_MAX_LEG_JOINTS], previous[SC_MAX_LEGS][SC_MAX_LEG_JOINTS];
+    for (int i = 0; i < n; i++) {
+        memcpy(angles[i], c->legs[i].angles, sizeof angles[i]);
+        memcpy(previous[i], c->legs[i].previous_angles, sizeof previous[i]);
+    }
+    double error[SC_MAX_LEGS];
+    int unholdable = 0;
+    for (int i = 0; i < n; i++) {
+        error[i] = solve_leg(c, env, i, position, rotation);
+        unholdable += c->legs[i].state == SC_LEG_STANCE &&
+                      error[i] > RELEASE_SHARE * m->legs[i].info.length * c->scale;
+    }
+    /* limb integrity: a body that moved where planted feet can neither be held nor let go
+       (fewer than half would stay planted) goes back to where it stood a frame earlier */
+    if (unholdable > anchored_count(c) - (n + 1) / 2 && c->settled) {
+        position = c->settled_position;
+        rotation = c->settled_rotation;
+        sc_physics_set_position(env->physics, c->body, position);
+        sc_physics_set_rotation(env->physics, c->body, rotation);
+        sc_physics_set_velocity(env->physics, c->body, v3(0, 0, 0));
+        sc_physics_set_angular_velocity(env->physics, c->body, v3(0, 0, 0));
+        for (int i = 0; i < n; i++) {
+            memcpy(c->legs[i].angles, angles[i], sizeof angles[i]);
+            memcpy(c->legs[i].previous_angles, previous[i], sizeof previous[i]);
+            error[i] = solve_leg(c, env, i, position, rotation);
+        }
+    }
+    c->settled = 1;
+    c->settled_position = position;
+    c->settled_rotation = rotation;
+    for (int i = 0; i < n; i++) {
         const sc_model_leg *leg = &m->legs[i];
-        sc_vec3 parent_pos;
-        sc_quat parent_rot;
-        leg_parent(c, i, position, rotation, &parent_pos, &parent_rot);
-        sc_vec3 target = foot_of(c, env, i, up);
-        /* a swinging foot is only asked for what the leg can reach */
-        if (c->legs[i].state != SC_LEG_STANCE) {
-            sc_vec3 coxa =
-                v3_add(position, quat_rotate(rotation, v3_scale(leg->coxa_body, c->scale)));
-            sc_vec3 out = v3_sub(target, coxa);
-            double most = RESIST_SHARE * leg->reach * c->scale;
-            if (v3_len(out) > most)
-                target = v3_madd(coxa, v3_norm(out), most);
-        }
-        /* the knees stay above the surface the foot stands on (or last stood on) */
-        def.use_floor = 1;
-        def.floor_point = c->legs[i].contact;
-        def.floor_normal = c->legs[i].normal;
-        /* warm start where the joints are heading: last frame's change carried on */
-        double *angles = c->legs[i].angles;
-        for (int j = 0; j < leg->info.joint_count; j++) {
-            double last = angles[j];
-            angles[j] += angles[j] - c->legs[i].previous_angles[j];
-            c->legs[i].previous_angles[j] = last;
-        }
-        sc_ik_result result;
-        sc_ik_solve_leg(m, i, &parent_pos, &parent_rot, c->scale, &target, &def, c->legs[i].angles,
-                        &result);
-        c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
-        c->legs[i].shortfall = v3_sub(target, result.end);
         /* limb integrity: a planted foot the leg can no longer hold lets go where it is and
            steps again rather than slide, as long as half the feet stay planted */
         if (c->legs[i].state == SC_LEG_STANCE &&
-            result.error > RELEASE_SHARE * leg->info.length * c->scale &&
-            (anchored_count(c) - 1) * 2 >= m->leg_count) {
+            error[i] > RELEASE_SHARE * leg->info.length * c->scale &&
+            (anchored_count(c) - 1) * 2 >= n) {
+            sc_vec3 end = v3_sub(c->legs[i].contact, c->legs[i].shortfall);
             sc_physics_set_position(env->physics, c->legs[i].body,
-                                    v3_madd(result.end, c->legs[i].normal, c->foot_radius));
-            c->legs[i].contact = result.end;
+                                    v3_madd(end, c->legs[i].normal, c->foot_radius));
+            c->legs[i].contact = end;
             start_stride(c, env, i, position, rotation,
                          m->attributes.init_duration * c->time_scale);
         }

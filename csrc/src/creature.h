@@ -52,6 +52,9 @@ typedef struct sc_creature {
     sc_vec3 target_up;   /* orientation module: up the anchored feet ask for */
     sc_vec3 heading;     /* the last steering direction on the surface */
     int orient_accurate; /* 1 when the last update used the weighted plane fit */
+    int settled;         /* 1 once a pose has been solved with every planted foot held */
+    sc_vec3 settled_position;
+    sc_quat settled_rotation; /* the body where it last stood with every planted foot held */
     sc_leg_sim legs[SC_MAX_LEGS];
     double *bone_rotations; /* [4 * bone_count], refreshed by sc_creature_solve_pose */
 } sc_creature;

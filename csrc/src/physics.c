@@ -248,6 +248,17 @@ void sc_physics_set_velocity(sc_physics *p, int body, sc_vec3 v)
     dBodySetLinearVel(p->bodies[body], v.x, v.y, v.z);
 }
 
+void sc_physics_set_rotation(sc_physics *p, int body, sc_quat q)
+{
+    dReal value[4] = {q.w, q.x, q.y, q.z};
+    dBodySetQuaternion(p->bodies[body], value);
+}
+
+void sc_physics_set_angular_velocity(sc_physics *p, int body, sc_vec3 v)
+{
+    dBodySetAngularVel(p->bodies[body], v.x, v.y, v.z);
+}
+
 void sc_physics_add_force(sc_physics *p, int body, sc_vec3 f)
 {
     dBodyAddForce(p->bodies[body], f.x, f.y, f.z);

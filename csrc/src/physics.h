@@ -37,6 +37,8 @@ sc_vec3 sc_physics_velocity(const sc_physics *physics, int body);
 sc_vec3 sc_physics_angular_velocity(const sc_physics *physics, int body);
 void sc_physics_set_position(sc_physics *physics, int body, sc_vec3 position);
 void sc_physics_set_velocity(sc_physics *physics, int body, sc_vec3 velocity);
+void sc_physics_set_rotation(sc_physics *physics, int body, sc_quat rotation);
+void sc_physics_set_angular_velocity(sc_physics *physics, int body, sc_vec3 angular_velocity);
 void sc_physics_add_force(sc_physics *physics, int body, sc_vec3 force);
 void sc_physics_add_torque(sc_physics *physics, int body, sc_vec3 torque);
 

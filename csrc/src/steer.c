@@ -27,7 +27,8 @@ sc_vec3 sc_steer_desired_velocity(const sc_creature *c, sc_vec3 position, sc_qua
          * an edge or up a wall: keep walking ahead, leaning toward its side, until the surface
          * turns toward it */
         sc_vec3 along = v3_reject(to_goal, up);
-        double ratio = v3_len(along) / fmax(fabs(v3_dot(to_goal, up)), 1e-12);
+        double off_plane = fabs(v3_dot(to_goal, up)) - 2.0 * a->init_elev * c->scale;
+        double ratio = v3_len(along) / fmax(off_plane, 1e-12);
         sc_vec3 along_dir = v3_norm(along);
         if (ratio < 1.0) {
             sc_vec3 ahead = v3_norm(v3_reject(quat_rotate(rotation, v3(1, 0, 0)), up));
