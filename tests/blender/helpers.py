@@ -2,17 +2,24 @@
 
 import bpy
 import numpy as np
+from mathutils import Vector
+from mathutils.bvhtree import BVHTree
 
 from conftest import rig_path
 
 
-def build_scene(name: str):
+def build_scene(name: str, scale: float = 1.0):
     """Adds a built-in scene's meshes to a new collection 'Environment'; returns (geometry,
-    collection)."""
+    collection). A scale other than 1 scales the geometry, start and goal about the origin."""
     from scuttle.blender.scene import add_mesh_object
     from scuttle.io import scenes
 
     geometry = scenes.scene(name)
+    if scale != 1.0:
+        for mesh in geometry.meshes:
+            mesh.positions = mesh.positions * scale
+        geometry.start = tuple(float(v) * scale for v in geometry.start)
+        geometry.goal = tuple(float(v) * scale for v in geometry.goal)
     collection = bpy.data.collections.new("Environment")
     bpy.context.scene.collection.children.link(collection)
     for mesh in geometry.meshes:
@@ -138,3 +145,138 @@ def snapshot() -> dict:
     scene = bpy.context.scene
     data["scene"] = (scene.frame_current, scene.frame_start, scene.frame_end, scene.render.fps)
     return data
+
+
+class SolidSurface:
+    """Signed distances to an environment's triangles, for points in the open or inside a solid.
+
+    A point is inside when the nearest face's front is turned away from it, or when a ray straight
+    up from it first leaves through a face's front (the first test covers rooms seen from outside
+    their walls, the second coincident faces such as a wall standing on the ground)."""
+
+    def __init__(self, meshes):
+        verts, tris, base = [], [], 0
+        for mesh in meshes:
+            verts.extend(map(tuple, mesh.positions.tolist()))
+            tris.extend(tuple(int(i) + base for i in t) for t in mesh.triangles.tolist())
+            base += len(mesh.positions)
+        self.tree = BVHTree.FromPolygons(verts, tris, all_triangles=True)
+
+    def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Signed distance (N,) of points (N, 3), negative inside, and the nearest face's normal
+        (N, 3)."""
+        find, cast, up = self.tree.find_nearest, self.tree.ray_cast, Vector((0.0, 0.0, 1.0))
+        dist = np.empty(len(points))
+        normals = np.empty((len(points), 3))
+        for i, p in enumerate(points.tolist()):
+            v = Vector(p)
+            loc, n, _, d = find(v)
+            if loc is None:
+                dist[i], normals[i] = np.inf, (0.0, 0.0, 1.0)
+                continue
+            inside = (v - loc).dot(n) < 0.0
+            if not inside:
+                hit = cast(v, up)
+                inside = hit[0] is not None and hit[1].z > 0.0
+            dist[i] = -d if inside else d
+            normals[i] = n
+        return dist, normals
+
+
+def pose_matrices(armature, frames) -> np.ndarray:
+    """Every pose bone's armature-space matrix at each frame as Blender evaluates the take
+    (frame_set, then one foreach_get per frame): (F, B, 4, 4), row-major."""
+    scene = bpy.context.scene
+    bones = armature.pose.bones
+    buf = np.empty(len(bones) * 16, dtype=np.float32)
+    out = np.empty((len(frames), len(bones), 4, 4))
+    current = scene.frame_current
+    try:
+        for i, frame in enumerate(frames):
+            scene.frame_set(frame)
+            bones.foreach_get("matrix", buf)
+            # Blender flattens matrices column by column
+            out[i] = buf.reshape(-1, 4, 4).transpose(0, 2, 1)
+    finally:
+        scene.frame_set(current)
+    return out
+
+
+def measure_scenario(armature, frames, points_per_segment: int = 4) -> dict:
+    """Samples a baked take for the scenario metrics (io.metrics.scenario_checks): legs, body
+    and root against the environment's triangles, and every bone's rotation relative to its
+    parent, all from the keyframes as Blender evaluates them."""
+    from scuttle.blender import armature as arm, scene as scene_mod
+
+    chains, c = leg_chains(armature)
+    env = scene_mod.read_environment(bpy.context, armature, armature.scuttle.environment)
+    surface = SolidSurface(env.meshes)
+    frames = list(frames)
+    names = [b.name for b in armature.pose.bones]
+    index = {n: i for i, n in enumerate(names)}
+    pose = pose_matrices(armature, frames)
+    world = np.array(armature.matrix_world, dtype=np.float64)
+    heads = pose[:, :, :3, 3] @ world[:3, :3].T + world[:3, 3]
+    lengths_local = np.array([armature.data.bones[n].length for n in names])
+    tails_arm = pose[:, :, :3, 3] + pose[:, :, :3, 1] / np.maximum(
+        np.linalg.norm(pose[:, :, :3, 1], axis=-1, keepdims=True), 1e-12) * lengths_local[:, None]
+    tails = tails_arm @ world[:3, :3].T + world[:3, 3]
+    count, legs = len(frames), len(chains)
+
+    # points along every leg: points_per_segment between consecutive joints, then the foot
+    leg_idx = [[index[n] for n in chain] for chain in chains]
+    segs = max(len(ch) - 1 for ch in leg_idx)
+    k = segs * points_per_segment + 1
+    leg_points = np.empty((count, legs, k, 3))
+    for li, ch in enumerate(leg_idx):
+        joints = heads[:, ch]
+        col = 0
+        for a in range(len(ch) - 1):
+            for s in range(points_per_segment):
+                t = s / points_per_segment
+                leg_points[:, li, col] = joints[:, a] * (1 - t) + joints[:, a + 1] * t
+                col += 1
+        leg_points[:, li, col:] = joints[:, -1:, :]
+    leg_bones = {i for ch in leg_idx for i in ch}
+    body_idx = [i for i in range(len(names)) if i not in leg_bones]
+    body_points = np.concatenate([heads[:, body_idx], tails[:, body_idx]], axis=1)
+    root_i = index[c.root_name]
+    root = heads[:, root_i]
+
+    flat = np.concatenate([leg_points.reshape(count, -1, 3), body_points, root[:, None]], axis=1)
+    dist, normals = surface.query(flat.reshape(-1, 3))
+    dist = dist.reshape(count, flat.shape[1])
+    normals = normals.reshape(count, flat.shape[1], 3)
+    nl = legs * k
+    leg_dist = dist[:, :nl].reshape(count, legs, k)
+    leg_normals = normals[:, :nl].reshape(count, legs, k, 3)
+
+    # the body's up axis: the creature's up in the armature's rest space, carried by the root
+    rest_rot = np.array(armature.data.bones[c.root_name].matrix_local.to_3x3().normalized())
+    up_bone = rest_rot.T @ np.asarray(c.model.body_frame()["up"], dtype=np.float64)
+    rot = pose[:, root_i, :3, :3]
+    rot = rot / np.linalg.norm(rot, axis=-2, keepdims=True)
+    up = (rot @ up_bone) @ world[:3, :3].T
+    up /= np.linalg.norm(up, axis=1, keepdims=True)
+
+    # rotations: every bone relative to its parent, the root relative to the armature
+    parents = [names.index(b.parent.name) if b.parent else -1 for b in armature.pose.bones]
+    r = pose[:, :, :3, :3]
+    r = r / np.maximum(np.linalg.norm(r, axis=-2, keepdims=True), 1e-12)
+    rel = r.copy()
+    for i, p in enumerate(parents):
+        if p >= 0:
+            rel[:, i] = np.einsum("fji,fjk->fik", r[:, p], r[:, i])
+
+    scale = arm.uniform_scale(armature)
+    lengths = []
+    for ch in chains:
+        hs = [armature.data.bones[n].head_local for n in ch]
+        lengths.append(sum((b - a).length for a, b in zip(hs[:-1], hs[1:])) * scale)
+    return {
+        "frames": frames, "feet": leg_points[:, :, -1], "foot_heights": leg_dist[:, :, -1],
+        "foot_normals": leg_normals[:, :, -1], "leg_depths": np.maximum(-leg_dist, 0.0),
+        "body_depths": np.maximum(-dist[:, nl:-1], 0.0), "root": root,
+        "root_distance": dist[:, -1], "root_normal": normals[:, -1], "root_up": up,
+        "rotations": rel, "bone_names": names, "leg_lengths": np.array(lengths),
+    }

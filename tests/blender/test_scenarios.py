@@ -1,0 +1,260 @@
+"""Scenario suite (issue 4, "Climb anything"): every species on every climbing scene at creature
+scales 1 and 10, each metric its own check, measured from the baked keyframes as Blender
+evaluates them (frame_set + pose bone matrices; the surface from the environment's triangles),
+never from the core's report.
+
+A cell is species × scene × scale. At scale 10 the scene's geometry, start and goal are scaled
+by 10 about the origin and the armature's scale (the creature scale the bake passes to the core)
+is 10. The creature starts at the scene's start and heading and walks to the scene's goal, on
+the far surface. Every cell is baked once (seed 3, 60 fps) and measured once; its seven checks
+then read the cached measurement. Test ids are ``species-scene-scale-metric``, e.g.
+``huntsman-wall-1-slip``. Metrics (io/metrics.py, ``scenario_checks``):
+
+- goal: the body root comes within the arrive radius (2 cm × scale) + 3 rest heights of the goal
+  at some frame of the take (the root rides a rest height above the surface the goal is on);
+- slip: planted feet drift along the surface by less than 1 % of their leg's length;
+- depth: no leg point (4 per segment and the foot) and no body point (every non-leg bone's head
+  and tail) is inside the geometry by more than 1 % of the leg length;
+- surface: the body root never gets farther than 3 rest heights from the nearest surface (rest
+  height: the preset's initElev × scale);
+- upright: the angle between the body's up axis and the normal of the surface point nearest to
+  the body root, averaged over each stretch between transitions (a frame where that normal turns
+  by more than 45°) after 0.5 s × √scale of settling, is under 30° on the worst stretch;
+- planted: at least half the feet are planted at every frame;
+- rotation: no bone turns by more than 30° between two frames (every bone relative to its
+  parent, the root relative to the armature).
+
+Take length: the route (|Δx| + |Δy| + |Δz| from start to goal, the arc along the knot on the
+torus knot) at the preset's MaxSpeed, × 1.5 + 2 s, at most 15 s, all × √scale because the core
+scales times by √scale (docs/architecture.md, "Scale").
+
+Matrix: the full one, 4 species × 9 scenes × 2 scales = 72 cells (504 checks); a cell bakes and
+measures in 1-3 s, so the suite takes a few minutes. ``-k`` selects part of it (the cells of the
+selected checks are the only ones baked).
+
+Checks the core does not meet yet are in OPEN (marked ``open``: run and reported, not gating).
+After every run the suite writes out/scenarios.md and out/scenarios.json. To regenerate the table,
+update OPEN from the run and paste the table into README.md, in one command:
+
+    SCUTTLE_SCENARIO_UPDATE=1 blender -b --factory-startup \\
+        --python-exit-code 1 -P tests/blender/run.py -- -k test_scenarios
+
+(or ``python3 tests/blender/scenario_table.py out/scenarios.json --update`` from a run's JSON).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import subprocess
+import time
+
+import bpy
+import numpy as np
+import pytest
+
+import scenario_table
+from conftest import ROOT, _enable_addon
+from helpers import bake, build_scene, import_rig, measure_scenario
+
+SPECIES = ("huntsman", "tarantula", "house_spider", "cockroach")
+SCENES = ("flat", "stairs", "stairs_down", "wall", "box_room", "table", "pole", "torus_knot",
+          "rubble")
+SCALES = (1, 10)
+UPDATE = os.environ.get("SCUTTLE_SCENARIO_UPDATE", "") not in ("", "0")
+
+FPS = 60
+SEED = 3
+ARRIVE = 0.02            # metres at scale 1, times the scale
+GOAL_TOLERANCE = 3.0     # rest heights
+SETTLE_SECONDS = 0.5     # at scale 1, times √scale
+MAX_SECONDS = 15.0       # at scale 1, times √scale
+OUT = os.path.join(ROOT, "out")
+
+# The open acceptance checks: cells × metrics the core does not meet yet, decided from a run
+# (SCUTTLE_SCENARIO_UPDATE=1 rewrites this block). They run and are reported, and do not gate.
+# --- open checks: begin (written by scenario_table.py --update) ---
+OPEN: set = set()
+# --- open checks: end ---
+
+
+def cells() -> list[tuple[str, str, int]]:
+    """Every cell, scale by scale, species by species."""
+    return [(species, scene, scale) for scale in SCALES for species in SPECIES for scene in SCENES]
+
+
+def _params():
+    params = []
+    for species, scene, scale in cells():
+        for metric in scenario_table.METRICS:
+            test_id = f"{species}-{scene}-{scale}-{metric}"
+            marks = [pytest.mark.open] if test_id in OPEN else []
+            params.append(pytest.param((species, scene, scale), metric, id=test_id, marks=marks))
+    return params
+
+
+def route_length(geometry, scale: float) -> float:
+    """Length of the way from the scene's start to its goal over the surfaces (the scene scaled
+    by scale)."""
+    start, goal = np.asarray(geometry.start), np.asarray(geometry.goal)
+    if geometry.name == "torus_knot":
+        from scuttle.io import scenes
+
+        arc = scenes.torus_knot_points() * scale
+        arc = arc[: len(arc) // 3 + 1]
+        return float(np.linalg.norm(np.diff(arc, axis=0), axis=1).sum())
+    return float(np.abs(goal - start).sum())
+
+
+def take_seconds(route: float, max_speed: float, scale: float) -> float:
+    """Seconds of take for a route at creature scale ``scale`` (see the module docstring): the
+    core's speeds scale by √scale, so the time at scale 1 is route / scale / MaxSpeed."""
+    unit_seconds = route / scale / max_speed
+    return min(1.5 * unit_seconds + 2.0, MAX_SECONDS) * math.sqrt(scale)
+
+
+def build_id() -> str:
+    """A hash of everything a measurement depends on: the extension, the add-on, presets, rigs
+    and the suite's own code; rows of an earlier run are kept in the table only if it matches."""
+    h = hashlib.sha1()
+    folders = [(os.path.join(ROOT, "addon", "scuttle"), (".py", ".so")),
+               (os.path.join(ROOT, "presets"), (".json",)),
+               (os.path.join(ROOT, "rigs"), (".xml",))]
+    files = []
+    for folder, exts in folders:
+        for base, _, names in os.walk(folder):
+            files += [os.path.join(base, n) for n in names if n.endswith(exts)]
+    here = os.path.dirname(os.path.abspath(__file__))
+    files += [os.path.join(here, n) for n in ("helpers.py", "test_scenarios.py",
+                                              "scenario_table.py")]
+    for path in sorted(files):
+        h.update(os.path.relpath(path, ROOT).encode())
+        with open(path, "rb") as f:
+            data = f.read()
+        if path.endswith("test_scenarios.py"):
+            # the open marks decide what gates, not what is measured
+            a = data.index(scenario_table.OPEN_BEGIN.encode())
+            b = data.index(scenario_table.OPEN_END.encode())
+            data = data[:a] + data[b:]
+        h.update(data)
+    return h.hexdigest()[:16]
+
+
+def _git_head() -> str:
+    try:
+        return subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"],
+                              capture_output=True, text=True, timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "?"
+
+
+def measure_cell(species: str, scene: str, scale: int) -> dict:
+    """Bakes one cell and returns its row: settings, timings and every check."""
+    from scuttle.io import metrics
+
+    began = time.perf_counter()
+    bpy.ops.wm.read_homefile(use_empty=True)
+    _enable_addon()
+    geometry, collection = build_scene(scene, scale=float(scale))
+    armature = import_rig(species, scale=float(scale), skin=False)
+    armature.location = geometry.start
+    assert armature.scuttle.preset_name == species, "the import applied the species' preset"
+    route = route_length(geometry, float(scale))
+    seconds = take_seconds(route, armature.scuttle.max_speed, scale)
+    frames = (1, 1 + int(round(seconds * FPS)))
+    arrive = ARRIVE * scale
+    bake(armature, frames, seed=SEED, goal=",".join(f"{v:.9g}" for v in geometry.goal),
+         fps=FPS, environment=collection, arrive_radius=arrive, steering="GOAL",
+         use_heading=True, heading=math.radians(geometry.heading), speed=0.0)
+    baked = time.perf_counter()
+    samples = measure_scenario(armature, range(frames[0], frames[1] + 1))
+    rest_height = armature.scuttle.init_elev * scale
+    checks = metrics.scenario_checks(samples, geometry.goal, arrive, GOAL_TOLERANCE * rest_height,
+                                     rest_height, FPS, SETTLE_SECONDS * math.sqrt(scale))
+    done = time.perf_counter()
+    bpy.ops.wm.read_homefile(use_empty=True)
+    _enable_addon()
+    return {"species": species, "scene": scene, "scale": scale, "frames": frames[1] - frames[0] + 1,
+            "seconds": (frames[1] - frames[0]) / FPS, "route_m": route,
+            "legs": int(len(samples["leg_lengths"])), "rest_height_m": rest_height,
+            "arrive_radius_m": arrive, "bake_s": round(baked - began, 2),
+            "measure_s": round(done - baked, 2),
+            "checks": {k: v.as_dict() for k, v in checks.items()}}
+
+
+def _order(row: dict) -> tuple:
+    return (SCALES.index(row["scale"]), SPECIES.index(row["species"]), SCENES.index(row["scene"]))
+
+
+@pytest.fixture(scope="module")
+def scenarios(request):
+    """Measures cells on first use and keeps their rows; at the end writes out/scenarios.md and
+    out/scenarios.json (with the rows of an earlier run of the same build for cells this run did
+    not measure, e.g. the other half of an open / not open split), and with
+    SCUTTLE_SCENARIO_UPDATE=1 also updates OPEN and README's table."""
+    from scuttle.io import extension
+
+    try:
+        extension.load()
+    except extension.ExtensionMissing as exc:
+        pytest.fail(str(exc))
+    rows: dict = {}
+    began = time.perf_counter()
+
+    failed: dict = {}
+
+    def get(cell):
+        # a cell that cannot be baked fails each of its checks with the same error, once baked
+        if cell in failed:
+            raise failed[cell]
+        if cell not in rows:
+            try:
+                rows[cell] = measure_cell(*cell)
+            except Exception as exc:
+                failed[cell] = exc
+                raise
+        return rows[cell]
+
+    yield get
+    if not rows:
+        return
+    ident = build_id()
+    merged = {(r["species"], r["scene"], r["scale"]): r for r in rows.values()}
+    previous = os.path.join(OUT, "scenarios.json")
+    if os.path.isfile(previous):
+        import json
+
+        with open(previous, encoding="utf-8") as f:
+            old = json.load(f)
+        if old.get("meta", {}).get("build") == ident:
+            for r in old["rows"]:
+                merged.setdefault((r["species"], r["scene"], r["scale"]), r)
+    ordered = sorted(merged.values(), key=_order)
+    elapsed = time.perf_counter() - began
+    meta = {"build": ident, "git": _git_head(), "fps": FPS, "seed": SEED,
+            "run_seconds": round(elapsed, 1),
+            "summary": f"Baked keyframes measured in Blender {bpy.app.version_string}, commit "
+                       f"{_git_head()}, {len(ordered)} cells, seed {SEED}, {FPS} fps."}
+    open_ids = scenario_table.update_open(ordered) if UPDATE else OPEN
+    md_path, _ = scenario_table.write(ordered, meta, open_ids, OUT)
+    text = scenario_table.markdown(ordered, open_ids)
+    if UPDATE:
+        scenario_table.update_readme(text)
+    report = request.config.pluginmanager.get_plugin("terminalreporter")
+    capture = request.config.pluginmanager.get_plugin("capturemanager")
+    if report is not None and capture is not None:
+        with capture.global_and_fixture_disabled():
+            report.write_line("")
+            report.write_line(f"== scenario suite: {len(rows)} cells measured in {elapsed:.0f} s;"
+                              f" table in {md_path}")
+            report.write(text)
+
+
+@pytest.mark.parametrize("cell, metric", _params())
+def test_scenario(scenarios, cell, metric):
+    row = scenarios(cell)
+    check = row["checks"][metric]
+    assert check["passed"], (
+        f"{'-'.join(map(str, cell))}: {metric} = {check['value']:.4g} {check['unit']} "
+        f"(threshold {check['threshold']:.4g}): {check['detail']}")
