@@ -329,6 +329,21 @@ static int path_blocked(const sc_creature *c, const sc_creature_env *env, const 
     return 0;
 }
 
+/* the length of a stride's path, summed over short chords */
+static double bezier_length(const sc_leg_sim *sim)
+{
+    const int samples = 12;
+    double length = 0;
+    sc_vec3 up = v3_len(sim->lift) > 0 ? sim->lift : v3(0, 0, 1);
+    sc_vec3 a = path_point(sim, 0.0, up);
+    for (int k = 1; k <= samples; k++) {
+        sc_vec3 b = path_point(sim, (double)k / samples, up);
+        length += v3_dist(a, b);
+        a = b;
+    }
+    return length;
+}
+
 /* a cubic Bezier stride from the target's origin onto the foothold: lifting off along the
    origin's normal, arriving along the foothold's, and ending just inside it so that it strikes */
 static void plan_bezier(sc_creature *c, const sc_creature_env *env, sc_leg_sim *sim, sc_vec3 up,
@@ -428,8 +443,10 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     }
     if (!even) {
         plan_bezier(c, env, sim, up, hold, hold_normal, fmax(height, 0.25 * v3_dist(origin, hold)));
-        /* a Bezier strikes at its end: the same swing time as the ellipse's half path */
-        sim->duration *= 0.5;
+        /* a Bezier strikes at its end: the same swing time as the ellipse's half path, longer
+           for a path so long that the foot could not keep up with the ellipse's pace */
+        double pace = longest / (0.5 * sim->duration);
+        sim->duration = fmax(0.5 * sim->duration, bezier_length(sim) / pace);
     }
     sim->elapsed = 0;
     sim->touched = 0;
@@ -677,7 +694,8 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                 }
             } else if (sweep(c, env, sim->previous, now, &point, &normal) &&
                        v3_dot(normal, v3_sub(coxa, point)) > 0 &&
-                       !(sim->phase < 0.2 && v3_dist(point, sim->origin) < 3 * c->foot_radius)) {
+                       !(sim->phase < 0.2 && v3_dist(point, sim->origin) < 3 * c->foot_radius) &&
+                       leg_reaches(c, i, position, rotation, point, normal)) {
                 if (swing_long_enough(sim, env)) {
                     anchor(c, env, i, point, normal);
                     orient = 1;

@@ -31,8 +31,10 @@ sc_vec3 sc_steer_desired_velocity(const sc_creature *c, sc_vec3 position, sc_qua
         double ratio = v3_len(along) / fmax(off_plane, 1e-12);
         sc_vec3 along_dir = v3_norm(along);
         if (ratio < 1.0) {
-            sc_vec3 ahead = v3_norm(v3_reject(quat_rotate(rotation, v3(1, 0, 0)), up));
-            sc_vec3 side = v3_reject(along_dir, ahead);
+            sc_vec3 ahead = v3_norm_or(v3_reject(c->heading, up),
+                                       v3_norm(v3_reject(quat_rotate(rotation, v3(1, 0, 0)), up)));
+            /* lean toward a goal in front only: one behind would turn the walk into a circle */
+            sc_vec3 side = v3_dot(along_dir, ahead) > 0 ? v3_reject(along_dir, ahead) : v3(0, 0, 0);
             along_dir = v3_norm(v3_add(ahead, v3_scale(side, ratio)));
         }
         wanted = v3_scale(along_dir, speed);
