@@ -150,9 +150,12 @@ def snapshot() -> dict:
 class SolidSurface:
     """Signed distances to an environment's triangles, for points in the open or inside a solid.
 
-    A point is inside when the nearest face's front is turned away from it, or when a ray straight
-    up from it first leaves through a face's front (the first test covers rooms seen from outside
-    their walls, the second coincident faces such as a wall standing on the ground)."""
+    The sign comes from the faces nearest to the point (all faces at the nearest distance). A
+    point is inside when it lies straight behind one of them (coincident faces, such as a box's
+    floor on the ground's plane, face opposite ways and one of them has it behind); where the
+    nearest point is on an edge or a corner, when it lies behind the mean normal of the faces
+    that share it (a point right above a step's edge is in front of the tread, though level with
+    the riser's plane)."""
 
     def __init__(self, meshes):
         verts, tris, base = [], [], 0
@@ -163,9 +166,9 @@ class SolidSurface:
         self.tree = BVHTree.FromPolygons(verts, tris, all_triangles=True)
 
     def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Signed distance (N,) of points (N, 3), negative inside, and the nearest face's normal
-        (N, 3)."""
-        find, cast, up = self.tree.find_nearest, self.tree.ray_cast, Vector((0.0, 0.0, 1.0))
+        """Signed distance (N,) of points (N, 3), negative inside, and the normal (N, 3) of the
+        nearest feature (a face's, or the mean of the faces at an edge or a corner)."""
+        find, near = self.tree.find_nearest, self.tree.find_nearest_range
         dist = np.empty(len(points))
         normals = np.empty((len(points), 3))
         for i, p in enumerate(points.tolist()):
@@ -174,11 +177,22 @@ class SolidSurface:
             if loc is None:
                 dist[i], normals[i] = np.inf, (0.0, 0.0, 1.0)
                 continue
-            inside = (v - loc).dot(n) < 0.0
-            if not inside:
-                hit = cast(v, up)
-                inside = hit[0] is not None and hit[1].z > 0.0
-            dist[i] = -d if inside else d
+            total = Vector((0.0, 0.0, 0.0))
+            straight = behind = False
+            # ties within the single-precision rounding of the tree's coordinates
+            tie = 1e-5 * d + 1e-6 * (1.0 + max(abs(p[0]), abs(p[1]), abs(p[2])))
+            for co, fn, _, _ in near(v, d + tie):
+                along = (v - co).dot(fn)
+                if abs(along) >= 0.999 * d:
+                    # straight in front of or behind this face
+                    if not straight:
+                        straight, n = True, fn
+                    behind = behind or along < 0.0
+                total += fn
+            if not straight and total.length > 1e-9:
+                n = total.normalized()
+                behind = (v - loc).dot(n) < 0.0
+            dist[i] = -d if behind else d
             normals[i] = n
         return dist, normals
 
