@@ -25,8 +25,9 @@ then read the cached measurement. Test ids are ``species-scene-scale-metric``, e
   parent, the root relative to the armature).
 
 Take length: the route (|Δx| + |Δy| + |Δz| from start to goal, the arc along the knot on the
-torus knot) at the preset's MaxSpeed, × 1.5 + 2 s, at most 15 s, all × √scale because the core
-scales times by √scale (docs/architecture.md, "Scale").
+torus knot) at the preset's MaxSpeed, × 1.25 + 2 s, at most 30 s, all × √scale because the
+core scales times by √scale (docs/architecture.md, "Scale"). The slow species (MaxSpeed 0.1 m/s)
+need 15-21 s at full speed for the longer routes, hence the 30 s bound.
 
 Matrix: the full one, 4 species × 9 scenes × 2 scales = 72 cells (504 checks); a cell bakes and
 measures in 1-3 s, so the suite takes a few minutes. ``-k`` selects part of it (the cells of the
@@ -69,7 +70,7 @@ SEED = 3
 ARRIVE = 0.02            # metres at scale 1, times the scale
 GOAL_TOLERANCE = 3.0     # rest heights
 SETTLE_SECONDS = 0.5     # at scale 1, times √scale
-MAX_SECONDS = 15.0       # at scale 1, times √scale
+MAX_SECONDS = 30.0       # at scale 1, times √scale
 OUT = os.path.join(ROOT, "out")
 
 # The open acceptance checks: cells × metrics the core does not meet yet, decided from a run
@@ -78,11 +79,16 @@ OUT = os.path.join(ROOT, "out")
 OPEN = {
     "cockroach-box_room-1-depth",
     "cockroach-box_room-1-goal",
+    "cockroach-box_room-1-planted",
     "cockroach-box_room-1-rotation",
     "cockroach-box_room-1-slip",
+    "cockroach-box_room-1-upright",
     "cockroach-box_room-10-depth",
     "cockroach-box_room-10-goal",
+    "cockroach-box_room-10-planted",
     "cockroach-box_room-10-rotation",
+    "cockroach-box_room-10-slip",
+    "cockroach-box_room-10-upright",
     "cockroach-flat-1-depth",
     "cockroach-flat-1-goal",
     "cockroach-flat-1-rotation",
@@ -142,14 +148,11 @@ OPEN = {
     "cockroach-table-1-goal",
     "cockroach-table-1-planted",
     "cockroach-table-1-rotation",
-    "cockroach-table-1-slip",
-    "cockroach-table-1-upright",
     "cockroach-table-10-depth",
     "cockroach-table-10-goal",
     "cockroach-table-10-planted",
     "cockroach-table-10-rotation",
     "cockroach-table-10-slip",
-    "cockroach-table-10-upright",
     "cockroach-torus_knot-1-depth",
     "cockroach-torus_knot-1-goal",
     "cockroach-torus_knot-1-planted",
@@ -176,9 +179,14 @@ OPEN = {
     "cockroach-wall-10-upright",
     "house_spider-box_room-1-depth",
     "house_spider-box_room-1-goal",
+    "house_spider-box_room-1-planted",
     "house_spider-box_room-1-rotation",
+    "house_spider-box_room-1-slip",
+    "house_spider-box_room-10-depth",
     "house_spider-box_room-10-goal",
+    "house_spider-box_room-10-planted",
     "house_spider-box_room-10-rotation",
+    "house_spider-box_room-10-slip",
     "house_spider-flat-1-depth",
     "house_spider-flat-1-goal",
     "house_spider-flat-1-rotation",
@@ -186,13 +194,11 @@ OPEN = {
     "house_spider-flat-10-rotation",
     "house_spider-pole-1-depth",
     "house_spider-pole-1-goal",
-    "house_spider-pole-1-planted",
     "house_spider-pole-1-rotation",
     "house_spider-pole-1-slip",
     "house_spider-pole-1-upright",
     "house_spider-pole-10-depth",
     "house_spider-pole-10-goal",
-    "house_spider-pole-10-planted",
     "house_spider-pole-10-rotation",
     "house_spider-pole-10-slip",
     "house_spider-pole-10-upright",
@@ -204,7 +210,6 @@ OPEN = {
     "house_spider-rubble-1-upright",
     "house_spider-rubble-10-depth",
     "house_spider-rubble-10-goal",
-    "house_spider-rubble-10-planted",
     "house_spider-rubble-10-rotation",
     "house_spider-rubble-10-slip",
     "house_spider-rubble-10-upright",
@@ -213,6 +218,7 @@ OPEN = {
     "house_spider-stairs-1-planted",
     "house_spider-stairs-1-rotation",
     "house_spider-stairs-1-slip",
+    "house_spider-stairs-1-upright",
     "house_spider-stairs-10-depth",
     "house_spider-stairs-10-goal",
     "house_spider-stairs-10-planted",
@@ -238,6 +244,7 @@ OPEN = {
     "house_spider-table-10-depth",
     "house_spider-table-10-planted",
     "house_spider-table-10-rotation",
+    "house_spider-table-10-slip",
     "house_spider-torus_knot-1-depth",
     "house_spider-torus_knot-1-goal",
     "house_spider-torus_knot-1-planted",
@@ -251,12 +258,10 @@ OPEN = {
     "house_spider-torus_knot-10-slip",
     "house_spider-torus_knot-10-upright",
     "house_spider-wall-1-depth",
-    "house_spider-wall-1-goal",
-    "house_spider-wall-1-planted",
     "house_spider-wall-1-rotation",
     "house_spider-wall-1-slip",
-    "house_spider-wall-1-upright",
     "house_spider-wall-10-depth",
+    "house_spider-wall-10-goal",
     "house_spider-wall-10-planted",
     "house_spider-wall-10-rotation",
     "house_spider-wall-10-slip",
@@ -264,22 +269,20 @@ OPEN = {
     "huntsman-box_room-1-goal",
     "huntsman-box_room-1-rotation",
     "huntsman-box_room-1-slip",
-    "huntsman-box_room-10-depth",
     "huntsman-box_room-10-rotation",
-    "huntsman-box_room-10-slip",
     "huntsman-flat-1-rotation",
     "huntsman-flat-10-rotation",
+    "huntsman-flat-10-slip",
     "huntsman-pole-1-depth",
     "huntsman-pole-1-goal",
     "huntsman-pole-1-planted",
     "huntsman-pole-1-rotation",
     "huntsman-pole-1-slip",
+    "huntsman-pole-1-upright",
     "huntsman-pole-10-depth",
     "huntsman-pole-10-goal",
-    "huntsman-pole-10-planted",
     "huntsman-pole-10-rotation",
     "huntsman-pole-10-slip",
-    "huntsman-pole-10-upright",
     "huntsman-rubble-1-depth",
     "huntsman-rubble-1-goal",
     "huntsman-rubble-1-planted",
@@ -306,7 +309,6 @@ OPEN = {
     "huntsman-stairs-10-rotation",
     "huntsman-stairs-10-slip",
     "huntsman-stairs-10-surface",
-    "huntsman-stairs-10-upright",
     "huntsman-stairs_down-1-depth",
     "huntsman-stairs_down-1-goal",
     "huntsman-stairs_down-1-planted",
@@ -322,8 +324,8 @@ OPEN = {
     "huntsman-stairs_down-10-surface",
     "huntsman-stairs_down-10-upright",
     "huntsman-table-1-depth",
+    "huntsman-table-1-planted",
     "huntsman-table-1-rotation",
-    "huntsman-table-10-depth",
     "huntsman-table-10-planted",
     "huntsman-table-10-rotation",
     "huntsman-table-10-surface",
@@ -339,21 +341,21 @@ OPEN = {
     "huntsman-torus_knot-10-rotation",
     "huntsman-torus_knot-10-slip",
     "huntsman-torus_knot-10-upright",
+    "huntsman-wall-1-depth",
     "huntsman-wall-1-rotation",
     "huntsman-wall-1-slip",
     "huntsman-wall-10-rotation",
-    "huntsman-wall-10-slip",
     "tarantula-box_room-1-depth",
     "tarantula-box_room-1-goal",
     "tarantula-box_room-1-planted",
     "tarantula-box_room-1-rotation",
     "tarantula-box_room-1-slip",
+    "tarantula-box_room-1-upright",
     "tarantula-box_room-10-depth",
     "tarantula-box_room-10-goal",
     "tarantula-box_room-10-planted",
     "tarantula-box_room-10-rotation",
     "tarantula-box_room-10-slip",
-    "tarantula-box_room-10-upright",
     "tarantula-flat-1-goal",
     "tarantula-flat-1-rotation",
     "tarantula-flat-10-goal",
@@ -369,7 +371,6 @@ OPEN = {
     "tarantula-pole-10-upright",
     "tarantula-rubble-1-depth",
     "tarantula-rubble-1-goal",
-    "tarantula-rubble-1-planted",
     "tarantula-rubble-1-rotation",
     "tarantula-rubble-1-slip",
     "tarantula-rubble-1-upright",
@@ -396,14 +397,12 @@ OPEN = {
     "tarantula-stairs_down-1-planted",
     "tarantula-stairs_down-1-rotation",
     "tarantula-stairs_down-1-slip",
-    "tarantula-stairs_down-1-upright",
     "tarantula-stairs_down-10-depth",
     "tarantula-stairs_down-10-goal",
     "tarantula-stairs_down-10-planted",
     "tarantula-stairs_down-10-rotation",
     "tarantula-stairs_down-10-slip",
     "tarantula-stairs_down-10-upright",
-    "tarantula-table-1-depth",
     "tarantula-table-1-goal",
     "tarantula-table-1-planted",
     "tarantula-table-1-rotation",
@@ -432,7 +431,6 @@ OPEN = {
     "tarantula-wall-10-depth",
     "tarantula-wall-10-goal",
     "tarantula-wall-10-planted",
-    "tarantula-wall-10-rotation",
     "tarantula-wall-10-slip",
     "tarantula-wall-10-upright",
 }
@@ -471,7 +469,7 @@ def take_seconds(route: float, max_speed: float, scale: float) -> float:
     """Seconds of take for a route at creature scale ``scale`` (see the module docstring): the
     core's speeds scale by √scale, so the time at scale 1 is route / scale / MaxSpeed."""
     unit_seconds = route / scale / max_speed
-    return min(1.5 * unit_seconds + 2.0, MAX_SECONDS) * math.sqrt(scale)
+    return min(1.25 * unit_seconds + 2.0, MAX_SECONDS) * math.sqrt(scale)
 
 
 def build_id() -> str:
