@@ -157,6 +157,7 @@ sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creat
             sim->normal = up;
         }
         sim->previous = sc_physics_position(env->physics, sim->body);
+        sim->reached = sim->contact;
     }
     return SC_OK;
 }
@@ -201,6 +202,23 @@ static void leg_parent(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
         quat_rotate(root_inverse, v3_sub(m->rest_world_pos[parent], m->rest_world_pos[m->root]));
     *parent_pos = v3_add(position, quat_rotate(root_rotation, v3_scale(rel, c->scale)));
     *parent_rot = quat_mul(root_rotation, quat_mul(root_inverse, m->rest_world_rot[parent]));
+}
+
+/* p, or where the line from the coxa toward it first meets a surface: a foot point seen from
+   the coxa, never behind a surface (inside a solid) */
+static sc_vec3 in_view_of_coxa(const sc_creature *c, const sc_creature_env *env, int leg,
+                               sc_vec3 position, sc_quat rotation, sc_vec3 p)
+{
+    sc_vec3 coxa =
+        v3_add(position, quat_rotate(rotation, v3_scale(c->model->legs[leg].coxa_body, c->scale)));
+    sc_vec3 d = v3_sub(p, coxa);
+    double distance = v3_len(d), t;
+    sc_vec3 n;
+    if (distance > 1e-12 &&
+        sc_query_raycast(env->query, coxa, v3_scale(d, 1.0 / distance), distance, &t, &n) &&
+        v3_dot(n, d) < 0)
+        return v3_madd(coxa, d, fmax(0.0, t - c->foot_radius) / distance);
+    return p;
 }
 
 /* whether leg, with the body at position and rotation, can put its foot on point within its
@@ -408,7 +426,15 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     sc_quat turned = quat_mul(quat_axis_angle(up, yaw_rate * (swing + 0.5 * stance)), rotation);
     sc_vec3 rest = v3_add(body_then, quat_rotate(turned, v3_scale(ml->rest_foot_body, c->scale)));
     sc_vec3 landing = v3_madd(rest, v, 0.5 * stance);
+    /* the stride starts from the foot: a target node the foot could not follow (left behind by
+       a body that climbed on) first comes back to it */
     sc_vec3 origin = sc_physics_position(env->physics, sim->body);
+    sc_vec3 foot_node = in_view_of_coxa(c, env, leg, position, rotation,
+                                        v3_madd(sim->reached, sim->normal, c->foot_radius));
+    if (v3_dist(origin, foot_node) > 0.1 * ml->info.length * c->scale) {
+        origin = foot_node;
+        sc_physics_set_position(env->physics, sim->body, origin);
+    }
     double jitter = 0.92 + 0.16 * sc_creature_random(c);
     double longest = la->max_stride * c->scale * jitter;
     double height = la->max_height * c->scale * (0.85 + 0.3 * sc_creature_random(c));
@@ -694,18 +720,22 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                 }
             } else if (sweep(c, env, sim->previous, now, &point, &normal) &&
                        v3_dot(normal, v3_sub(coxa, point)) > 0 &&
-                       !(sim->phase < 0.2 && v3_dist(point, sim->origin) < 3 * c->foot_radius) &&
-                       leg_reaches(c, i, position, rotation, point, normal)) {
-                if (swing_long_enough(sim, env)) {
+                       !(sim->phase < 0.2 && v3_dist(point, sim->origin) < 3 * c->foot_radius)) {
+                /* the node rests on what it struck; a strike the leg cannot hold is a failed
+                   one, and the search reflex takes over from there */
+                sc_physics_set_position(env->physics, sim->body,
+                                        v3_madd(point, normal, c->foot_radius));
+                sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
+                if (!leg_reaches(c, i, position, rotation, point, normal)) {
+                    sim->state = SC_LEG_SEARCH;
+                    sim->search_probe = 0;
+                } else if (swing_long_enough(sim, env)) {
                     anchor(c, env, i, point, normal);
                     orient = 1;
                 } else {
                     sim->touched = 1;
                     sim->touch_point = point;
                     sim->touch_normal = normal;
-                    sc_physics_set_position(env->physics, sim->body,
-                                            v3_madd(point, normal, c->foot_radius));
-                    sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
                 }
             } else if (sim->elapsed >= sim->duration) {
                 sim->state = SC_LEG_SEARCH;
@@ -713,8 +743,12 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                 sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
             }
         } else if (sim->state == SC_LEG_SEARCH) {
-            /* search reflex: probe in widening circles; give up by retracting to the rest place */
-            int found = sc_reflex_search(c, env, i, position, rotation, &point, &normal);
+            /* search reflex: probe in widening circles; give up by retracting to the rest place.
+               The foot is off the ground for two frames at least, as in any swing */
+            sim->elapsed += dt;
+            int found = 0;
+            if (sim->elapsed >= 2.0 * env->frame_dt - 1e-12)
+                found = sc_reflex_search(c, env, i, position, rotation, &point, &normal);
             if (found > 0) {
                 anchor(c, env, i, point, normal);
                 orient = 1;
@@ -799,6 +833,7 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
                     &result);
     c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
     c->legs[i].shortfall = v3_sub(target, result.end);
+    c->legs[i].reached = result.end;
     return result.error;
 }
 
@@ -846,7 +881,8 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
         if (c->legs[i].state == SC_LEG_STANCE &&
             error[i] > RELEASE_SHARE * leg->info.length * c->scale &&
             (anchored_count(c) - 1) * 2 >= n) {
-            sc_vec3 end = v3_sub(c->legs[i].contact, c->legs[i].shortfall);
+            sc_vec3 end = in_view_of_coxa(c, env, i, position, rotation,
+                                          v3_sub(c->legs[i].contact, c->legs[i].shortfall));
             sc_physics_set_position(env->physics, c->legs[i].body,
                                     v3_madd(end, c->legs[i].normal, c->foot_radius));
             c->legs[i].contact = end;

@@ -27,19 +27,28 @@ int sc_reflex_search(sc_creature *c, const sc_creature_env *env, int leg_index, 
     sc_vec3 centre = sc_physics_position(env->physics, sim->body);
     sc_vec3 probe = v3_add(centre, v3_add(v3_scale(forward, radius * cos(angle)),
                                           v3_scale(side, radius * sin(angle))));
-    /* look down (along -up) from a little above the probe, as far as the leg can reach */
-    sc_vec3 from = v3_madd(probe, up, 0.3 * length);
-    double t;
-    sc_vec3 normal;
-    if (!sc_query_raycast(env->query, from, v3_scale(up, -1), 1.5 * length, &t, &normal))
-        return 0;
-    sc_vec3 hit = v3_madd(from, up, -t);
     sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(leg->coxa_body, c->scale)));
-    if (v3_dist(coxa, hit) > 0.95 * leg->reach * c->scale)
-        return 0;
-    *out_point = hit;
-    *out_normal = normal;
-    return 1;
+    double reach = 0.95 * leg->reach * c->scale;
+    /* the nearest surface within the ring's radius (a wall or the face below an edge), then the
+       ground under the probe, looked for from a little above it */
+    sc_vec3 hit, normal;
+    double t;
+    sc_vec3 from = v3_madd(probe, up, 0.3 * length);
+    if (sc_query_nearest(env->query, probe, radius, &hit, &normal) &&
+        v3_dot(normal, v3_sub(coxa, hit)) > 0 && v3_dist(coxa, hit) <= reach) {
+        *out_point = hit;
+        *out_normal = normal;
+        return 1;
+    }
+    if (sc_query_raycast(env->query, from, v3_scale(up, -1), 1.5 * length, &t, &normal)) {
+        hit = v3_madd(from, up, -t);
+        if (v3_dot(normal, v3_sub(coxa, hit)) > 0 && v3_dist(coxa, hit) <= reach) {
+            *out_point = hit;
+            *out_normal = normal;
+            return 1;
+        }
+    }
+    return 0;
 }
 
 int sc_reflex_stance(const sc_creature *c, int leg_index, sc_vec3 position, sc_quat rotation)
