@@ -663,3 +663,62 @@ def test_depth_sign_matches_the_scene_solids(scene, inside, lo, hi):
     clear = np.abs(distance) > 1e-4
     wrong = clear & ((distance < 0) != inside(points))
     assert not wrong.any(), f"{scene}: wrong side for {points[wrong][:3]}"
+
+
+def _walk(frames=120, legs=6):
+    # a made-up take that meets every metric: feet planted in two alternating tripods, the body
+    # gliding at 5 mm over flat ground toward a goal 0.1 m ahead
+    t = np.arange(frames)
+    swing = (t[:, None] // 20 + np.arange(legs)[None, :]) % 2 == 1
+    feet = np.zeros((frames, legs, 3))
+    feet[..., 0] = np.arange(legs) * 0.01
+    heights = np.where(swing, 0.004, 0.0)
+    root = np.column_stack([t / (frames - 1) * 0.1, np.zeros(frames), np.full(frames, 0.005)])
+    rotations = np.tile(np.eye(3), (frames, 3, 1, 1))
+    return {
+        "feet": feet, "foot_heights": heights, "foot_normals": np.tile([0.0, 0.0, 1.0],
+                                                                       (frames, legs, 1)),
+        "leg_depths": np.zeros((frames, legs, 5)), "body_depths": np.zeros((frames, 2)),
+        "root": root, "root_up": np.tile([0.0, 0.0, 1.0], (frames, 1)),
+        "root_distance": root[:, 2].copy(), "root_normal": np.tile([0.0, 0.0, 1.0], (frames, 1)),
+        "rotations": rotations, "bone_names": ["root", "a", "b"],
+        "leg_lengths": np.full(legs, 0.04),
+    }
+
+
+def _checks(samples):
+    from scuttle.io import metrics
+
+    return metrics.scenario_checks(samples, (0.1, 0.0, 0.0), 0.02, 0.015, 0.005, 60.0, 0.5)
+
+
+def test_scenario_metrics_pass_a_clean_walk_and_fail_each_fault():
+    """Each metric passes the made-up clean take and fails a take with just its own fault."""
+    assert all(c.passed for c in _checks(_walk()).values())
+    faults = {}
+    s = _walk()
+    s["root"][:, 0] *= 0.5
+    faults["goal"] = s
+    s = _walk()
+    s["feet"][42:56, 0, 0] += np.linspace(0, 0.001, 14)      # 1 mm drift in one stance
+    s["feet"][56:60, 0, 0] += 0.001
+    faults["slip"] = s
+    s = _walk()
+    s["body_depths"][50, 1] = 0.0005                        # 0.5 mm inside, 1.25 % of a leg
+    faults["depth"] = s
+    s = _walk()
+    s["root_distance"][60] = 0.016                          # 3.2 rest heights away
+    faults["surface"] = s
+    s = _walk()
+    s["root_normal"][60:] = [1.0, 0.0, 0.0]                 # onto a wall, the body never turns
+    faults["upright"] = s
+    s = _walk()
+    s["foot_heights"][70, :4] = 0.004                       # four of six feet up at once
+    faults["planted"] = s
+    s = _walk()
+    c, d = math.cos(math.radians(31)), math.sin(math.radians(31))
+    s["rotations"][80:, 2] = [[c, -d, 0.0], [d, c, 0.0], [0.0, 0.0, 1.0]]
+    faults["rotation"] = s
+    for metric, samples in faults.items():
+        failed = {m for m, c in _checks(samples).items() if not c.passed}
+        assert failed == {metric}, f"{metric} fault: failing {sorted(failed)}"
