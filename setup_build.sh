@@ -4,6 +4,7 @@
 #   ./setup_build.sh test    install + build + every test (C, sanitizers, fuzzers, Blender)
 #   ./setup_build.sh demo    install + build + the demo
 #   ./setup_build.sh bench   install + build + benchmarks (not part of test)
+#   ./setup_build.sh scenarios  install + build + the scenario suite, updating its open marks
 set -euo pipefail
 cd "$(dirname "$0")"
 ROOT=$(pwd)
@@ -138,12 +139,19 @@ case "$MODE" in
     demo)
         demo_blender
         ;;
+    scenarios)
+        # the scenario suite: bake and measure every cell, rewrite its open marks from the
+        # results and paste the table into README.md (out/scenarios.md, out/scenarios.json)
+        SCUTTLE_SCENARIO_UPDATE=1 blender -b --factory-startup --python-exit-code 1 \
+            -P tests/blender/run.py -- -k test_scenarios ||
+            echo "== scenario suite: open checks fail (reported in out/scenarios.md)"
+        ;;
     bench)
         for b in build/bench_*; do "$b" "$ROOT"; done
         blender -b --factory-startup --python-exit-code 1 -P tests/bench/bench_bake.py
         ;;
     *)
-        echo "usage: $0 [test|demo|bench]" >&2
+        echo "usage: $0 [test|demo|bench|scenarios]" >&2
         exit 2
         ;;
 esac

@@ -35,7 +35,8 @@ selected checks are the only ones baked).
 
 Checks the core does not meet yet are in OPEN (marked ``open``: run and reported, not gating).
 After every run the suite writes out/scenarios.md and out/scenarios.json. To regenerate the table,
-update OPEN from the run and paste the table into README.md, in one command:
+update OPEN from the run and paste the table into README.md, in one command,
+``./setup_build.sh scenarios``, which builds and then runs:
 
     SCUTTLE_SCENARIO_UPDATE=1 blender -b --factory-startup \\
         --python-exit-code 1 -P tests/blender/run.py -- -k test_scenarios
