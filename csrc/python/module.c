@@ -1168,18 +1168,30 @@ static PyObject *world_commit(PyObject *self, PyObject *unused)
 
 static PyObject *world_add_creature(PyObject *self, PyObject *args, PyObject *kwds)
 {
-    static char *kwlist[] = {"model", "position", "heading", "scale", "seed", NULL};
+    static char *kwlist[] = {"model", "position",    "heading",           "scale",
+                             "seed",  "orient_mode", "orient_swing_rate", NULL};
     WorldObject *w = (WorldObject *)self;
     sc_creature_def def = sc_default_creature_def();
     PyObject *model, *position = NULL, *seed = NULL;
+    const char *orient_mode = "feet";
     char err[ERR_LEN] = "";
     sc_status status;
     int id = -1;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "O!|OddO:add_creature", kwlist, model_type, &model,
-                                     &position, &def.heading_deg, &def.scale, &seed))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "O!|OddOsd:add_creature", kwlist, model_type,
+                                     &model, &position, &def.heading_deg, &def.scale, &seed,
+                                     &orient_mode, &def.orient_swing_rate))
         return NULL;
     if (world_check_idle(w) < 0 || arg_vec3(position, "position", &def.position) < 0)
         return NULL;
+    if (strcmp(orient_mode, "feet") == 0) {
+        def.orient_mode = SC_ORIENT_FEET;
+    } else if (strcmp(orient_mode, "raycast") == 0) {
+        def.orient_mode = SC_ORIENT_RAYCAST;
+    } else {
+        PyErr_Format(PyExc_ValueError, "orient_mode: expected 'feet' or 'raycast', got '%s'",
+                     orient_mode);
+        return NULL;
+    }
     if (seed) {
         unsigned long long value = PyLong_AsUnsignedLongLong(seed);
         if (value == (unsigned long long)-1 && PyErr_Occurred()) {

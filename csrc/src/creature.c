@@ -89,6 +89,13 @@ sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creat
         return sc_fail(SC_ERR_INVALID, err, err_len,
                        "creature position and heading must be finite");
     c->model = model;
+    if ((unsigned)def->orient_mode > SC_ORIENT_RAYCAST || !(def->orient_swing_rate >= 0) ||
+        !isfinite(def->orient_swing_rate))
+        return sc_fail(SC_ERR_INVALID, err, err_len,
+                       "creature: orient_mode must be feet or raycast and orient_swing_rate >= 0");
+    c->orient_mode = def->orient_mode;
+    c->orient_swing_period =
+        def->orient_swing_rate > 0 ? sqrt(def->scale) / def->orient_swing_rate : 0;
     c->scale = def->scale;
     c->time_scale = sqrt(def->scale);
     c->rng = def->seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL;
@@ -769,8 +776,24 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
         else
             sim->flags &= ~SC_FLAG_STRETCHED;
     }
-    if (orient)
-        sc_orient_update(c, position, rotation);
+    /* the orientation module: from the feet on every anchoring and, if asked, at a steady rate
+       while a leg swings; or, in the legacy mode, from rays cast down every substep */
+    if (c->orient_mode == SC_ORIENT_RAYCAST) {
+        sc_orient_raycast(c, env, position, rotation);
+    } else {
+        int swinging = 0;
+        for (int i = 0; i < n; i++)
+            swinging += c->legs[i].state != SC_LEG_STANCE;
+        if (c->orient_swing_period > 0 && swinging) {
+            c->orient_clock += dt;
+            if (c->orient_clock >= c->orient_swing_period) {
+                c->orient_clock -= c->orient_swing_period;
+                orient = 1;
+            }
+        }
+        if (orient)
+            sc_orient_update(c, position, rotation);
+    }
 
     /* the anchored legs are the body's tethers: where the body has drifted past a leg's reach,
        it is put back within it, and loses its speed away from that foot */

@@ -53,7 +53,10 @@ typedef struct sc_creature {
     sc_vec3 target_up;   /* orientation module: up the anchored feet ask for */
     sc_vec3 heading;     /* the last steering direction on the surface */
     int orient_accurate; /* 1 when the last update used the weighted plane fit */
-    int settled;         /* 1 once a pose has been solved with every planted foot held */
+    sc_orient_mode orient_mode;
+    double orient_swing_period; /* seconds between updates while a leg swings; 0: none */
+    double orient_clock;        /* seconds since the last update while a leg swings */
+    int settled;                /* 1 once a pose has been solved with every planted foot held */
     sc_vec3 settled_position;
     sc_quat settled_rotation; /* the body where it last stood with every planted foot held */
     sc_leg_sim legs[SC_MAX_LEGS];
@@ -93,6 +96,11 @@ sc_vec3 sc_steer_desired_velocity(const sc_creature *c, sc_vec3 position, sc_qua
 
 /* orientation module: recompute target_up from the feet (orient.c) */
 void sc_orient_update(sc_creature *c, sc_vec3 position, sc_quat rotation);
+
+/* legacy orientation (paper §5.5): target up from rays cast down from the body's front, back
+   and sides */
+void sc_orient_raycast(sc_creature *c, const sc_creature_env *env, sc_vec3 position,
+                       sc_quat rotation);
 
 /* orientation module: the torque toward target_up and the heading (orient.c) */
 sc_vec3 sc_orient_torque(const sc_creature *c, sc_quat rotation, sc_vec3 angular_velocity,

@@ -97,6 +97,35 @@ void sc_orient_update(sc_creature *c, sc_vec3 position, sc_quat rotation)
     c->target_up = quat_rotate(rotation, up_local);
 }
 
+void sc_orient_raycast(sc_creature *c, const sc_creature_env *env, sc_vec3 position,
+                       sc_quat rotation)
+{
+    const sc_model *m = c->model;
+    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    /* four rays down from the ends of the body and from beside it, as far as a leg reaches */
+    double front = m->hull[7].x * c->scale, back = m->hull[0].x * c->scale, side = 0;
+    double length = 0;
+    for (int i = 0; i < m->leg_count; i++) {
+        side = fmax(side, fabs(m->legs[i].coxa_body.y) * c->scale);
+        length = fmax(length, m->legs[i].info.length * c->scale);
+    }
+    const sc_vec3 offsets[4] = {v3(front, 0, 0), v3(back, 0, 0), v3(0, side, 0), v3(0, -side, 0)};
+    sc_vec3 hits[4];
+    for (int k = 0; k < 4; k++) {
+        sc_vec3 from = v3_add(position, quat_rotate(rotation, offsets[k]));
+        double t;
+        if (!sc_query_raycast(env->query, from, v3_scale(up, -1), length, &t, NULL))
+            return;
+        hits[k] = v3_madd(from, up, -t);
+    }
+    /* the slope through the four hits, on the body's side */
+    sc_vec3 normal = v3_norm(v3_cross(v3_sub(hits[0], hits[1]), v3_sub(hits[2], hits[3])));
+    if (v3_dot(normal, up) < 0)
+        normal = v3_scale(normal, -1);
+    if (v3_len(normal) > 0.5)
+        c->target_up = normal;
+}
+
 sc_vec3 sc_orient_torque(const sc_creature *c, sc_quat rotation, sc_vec3 omega, double inertia)
 {
     const sc_attributes *a = &c->model->attributes;

@@ -34,6 +34,8 @@ sc_creature_def sc_default_creature_def(void)
     def.heading_deg = 0;
     def.scale = 1;
     def.seed = 1;
+    def.orient_mode = SC_ORIENT_FEET;
+    def.orient_swing_rate = 0;
     return def;
 }
 

@@ -45,6 +45,23 @@ void test_mesh_free(test_mesh *m)
     free(m->triangles);
 }
 
+void test_mesh_box(test_mesh *m, const double lo[3], const double hi[3])
+{
+    double p[8][3];
+    for (int k = 0; k < 8; k++) {
+        p[k][0] = (k & 1) ? hi[0] : lo[0];
+        p[k][1] = (k & 2) ? hi[1] : lo[1];
+        p[k][2] = (k & 4) ? hi[2] : lo[2];
+    }
+    /* corners by bit: 1 = +x, 2 = +y, 4 = +z */
+    test_mesh_quad(m, p[4], p[5], p[7], p[6]); /* top */
+    test_mesh_quad(m, p[0], p[2], p[3], p[1]); /* bottom */
+    test_mesh_quad(m, p[1], p[3], p[7], p[5]); /* +x */
+    test_mesh_quad(m, p[0], p[4], p[6], p[2]); /* -x */
+    test_mesh_quad(m, p[2], p[6], p[7], p[3]); /* +y */
+    test_mesh_quad(m, p[0], p[1], p[5], p[4]); /* -y */
+}
+
 test_mesh test_flat_ground(double half)
 {
     test_mesh m = {0};

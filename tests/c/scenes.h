@@ -26,6 +26,9 @@ void test_mesh_quad(test_mesh *mesh, const double a[3], const double b[3], const
 /** Frees the mesh arrays. */
 void test_mesh_free(test_mesh *mesh);
 
+/** Adds the axis-aligned box lo..hi with its faces pointing out. */
+void test_mesh_box(test_mesh *mesh, const double lo[3], const double hi[3]);
+
 /** A flat square of half-size half at height 0. */
 test_mesh test_flat_ground(double half);
 

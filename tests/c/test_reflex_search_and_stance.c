@@ -12,24 +12,6 @@
 #define TOP 0.1
 #define EDGE 0.06
 
-/* adds the axis-aligned box lo..hi with its faces pointing out */
-static void add_box(test_mesh *m, const double lo[3], const double hi[3])
-{
-    double p[8][3];
-    for (int k = 0; k < 8; k++) {
-        p[k][0] = (k & 1) ? hi[0] : lo[0];
-        p[k][1] = (k & 2) ? hi[1] : lo[1];
-        p[k][2] = (k & 4) ? hi[2] : lo[2];
-    }
-    /* corners by bit: 1 = +x, 2 = +y, 4 = +z */
-    test_mesh_quad(m, p[4], p[5], p[7], p[6]); /* top */
-    test_mesh_quad(m, p[0], p[2], p[3], p[1]); /* bottom */
-    test_mesh_quad(m, p[1], p[3], p[7], p[5]); /* +x */
-    test_mesh_quad(m, p[0], p[4], p[6], p[2]); /* -x */
-    test_mesh_quad(m, p[2], p[6], p[7], p[3]); /* +y */
-    test_mesh_quad(m, p[0], p[1], p[5], p[4]); /* -y */
-}
-
 /* v rotated by the unit quaternion q */
 static sc_vec3 rotate(sc_quat q, sc_vec3 v)
 {
@@ -50,7 +32,7 @@ static sc_world *world_with(test_mesh *mesh)
 static void search_reflex_finds_the_surface_below_a_precipice(sc_model *model)
 {
     test_mesh mesh = test_flat_ground(2.0);
-    add_box(&mesh, (const double[3]){-0.5, -0.4, 0.0}, (const double[3]){EDGE, 0.4, TOP});
+    test_mesh_box(&mesh, (const double[3]){-0.5, -0.4, 0.0}, (const double[3]){EDGE, 0.4, TOP});
     sc_world *world = world_with(&mesh);
     CHECK(world != NULL);
     if (!world)

@@ -651,3 +651,16 @@ def test_world_run_releases_the_gil_and_guards_the_world():
     assert outcome["error"] is None
     assert outcome["busy"] > 0
     world.step(1.0 / 60.0)
+
+
+def test_add_creature_orientation_options():
+    world = flat_world()
+    model = huntsman_model()
+    feet = world.add_creature(model, orient_mode="feet", orient_swing_rate=20.0)
+    legacy = world.add_creature(model, position=(0.5, 0.0, 0.0), orient_mode="raycast")
+    assert (feet, legacy) == (0, 1)
+    with pytest.raises(ValueError, match="orient_mode"):
+        world.add_creature(model, orient_mode="sideways")
+    with pytest.raises(sc.ScuttleError, match="orient_swing_rate"):
+        world.add_creature(model, orient_swing_rate=-1.0)
+    assert world.creature_count == 2

@@ -37,6 +37,12 @@ sc_status sc_world_add_mesh(sc_world *world, const double *positions, int vertex
 /** Builds the acceleration structures; meshes can no longer be added, creatures can. */
 sc_status sc_world_commit(sc_world *world, char *err, size_t err_len);
 
+/** How the orientation module finds the slope the body should follow. */
+typedef enum sc_orient_mode {
+    SC_ORIENT_FEET = 0,   /* from the anchored feet (paper §5.6): the default */
+    SC_ORIENT_RAYCAST = 1 /* legacy (paper §5.5): rays cast down from the body, for comparison */
+} sc_orient_mode;
+
 /** Where and how a creature starts. */
 typedef struct sc_creature_def {
     sc_vec3 position;   /* a point near the surface to stand on */
@@ -44,10 +50,13 @@ typedef struct sc_creature_def {
     double heading_deg; /* about the surface normal, counter-clockwise from world +X projected */
     double scale;       /* uniform creature scale, default 1 */
     uint64_t seed;      /* seed of the creature's random choices */
+    sc_orient_mode orient_mode; /* default SC_ORIENT_FEET */
+    double orient_swing_rate;   /* extra orientation updates per second while a leg swings (the
+                                   micro changes of §5.6, at scale 1); 0: on anchoring only */
 } sc_creature_def;
 
-/** Returns the default creature definition (origin, surface normal up, heading 0, scale 1, seed 1).
- */
+/** Returns the default creature definition (origin, surface normal up, heading 0, scale 1, seed 1,
+    orientation from the feet on anchoring only). */
 sc_creature_def sc_default_creature_def(void);
 
 /** Adds a creature of model standing on the surface nearest def->position; *out_id is its index. */
