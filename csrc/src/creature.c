@@ -35,6 +35,9 @@
 #define UNREACHABLE_SHARE 0.002
 /* ... and a planted foot IK leaves farther than this share off its contact lets go */
 #define RELEASE_SHARE 0.01
+/* the most a joint of a leg in the air turns in one frame, radians (the bone-rotation bound of
+   the scenario suite is 30 degrees) */
+#define MAX_JOINT_STEP (28.0 * SC_PI / 180.0)
 
 double sc_creature_random(sc_creature *c)
 {
@@ -854,6 +857,32 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     sc_ik_result result;
     sc_ik_solve_leg(c->model, i, &parent_pos, &parent_rot, c->scale, &target, &def, angles,
                     &result);
+    /* a leg in the air turns no joint faster than MAX_JOINT_STEP a frame: it lags its target
+       node rather than snap, moving straight in joint space, unless that would take a joint or
+       the foot below the surface under it */
+    if (c->legs[i].state != SC_LEG_STANCE) {
+        double largest = 0;
+        for (int j = 0; j < leg->info.joint_count; j++)
+            largest = fmax(largest, fabs(angles[j] - c->legs[i].previous_angles[j]));
+        if (largest > MAX_JOINT_STEP) {
+            double share = MAX_JOINT_STEP / largest, limited[SC_MAX_LEG_JOINTS];
+            for (int j = 0; j < leg->info.joint_count; j++)
+                limited[j] = c->legs[i].previous_angles[j] +
+                             share * (angles[j] - c->legs[i].previous_angles[j]);
+            sc_vec3 points[SC_MAX_LEG_JOINTS + 1];
+            int count =
+                sc_ik_leg_points(c->model, i, &parent_pos, &parent_rot, c->scale, limited, points);
+            int above = 1;
+            for (int k = 1; k < count; k++)
+                above &= v3_dot(v3_sub(points[k], def.floor_point), def.floor_normal) >
+                         -0.25 * c->foot_radius;
+            if (above) {
+                memcpy(angles, limited, sizeof(double) * (size_t)leg->info.joint_count);
+                result.end = points[count - 1];
+                result.error = v3_dist(result.end, target);
+            }
+        }
+    }
     c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
     c->legs[i].shortfall = v3_sub(target, result.end);
     c->legs[i].reached = result.end;

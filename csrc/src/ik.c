@@ -133,6 +133,20 @@ sc_vec3 sc_ik_leg_end(const sc_model *model, int leg, const sc_vec3 *parent_posi
     return to_world(end, *parent_position, *parent_rotation, scale);
 }
 
+int sc_ik_leg_points(const sc_model *model, int leg, const sc_vec3 *parent_position,
+                     const sc_quat *parent_rotation, double scale, const double *angles,
+                     sc_vec3 *out_points)
+{
+    const sc_model_leg *chain = &model->legs[leg];
+    int n = chain->info.joint_count;
+    sc_vec3 joints[SC_MAX_LEG_JOINTS];
+    sc_vec3 end = chain_pose(chain, angles, joints, NULL);
+    for (int j = 0; j < n; j++)
+        out_points[j] = to_world(joints[j], *parent_position, *parent_rotation, scale);
+    out_points[n] = to_world(end, *parent_position, *parent_rotation, scale);
+    return n + 1;
+}
+
 /* the inverse of the 3x3 matrix a by its adjugate; returns 0 when singular */
 static int invert3(const double a[3][3], double inv[3][3])
 {
@@ -212,10 +226,12 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
     task.lambda = def->damping * leg->info.length;
     double tolerance = task.tolerance;
 
+    double warm[SC_MAX_LEG_JOINTS];
+    memcpy(warm, angles, sizeof(double) * (size_t)n);
     sc_ik_result result = solve_from(&task, task.target, angles);
     /* a warm start can sit in a corner of the limits: try the rest pose and poses bent toward
-       the limits; of the starts that reach the target keep the one nearest the rest pose,
-       which keeps the knees up as the rig has them */
+       the limits; of the starts that reach the target keep the one nearest the warm start, so
+       that the leg moves on smoothly from where it was */
     int within_reach = v3_dist(leg->offsets[0], task.target) < leg->info.length;
     if (result.error > tolerance && within_reach) {
         double best_bend = 1e300;
@@ -231,7 +247,7 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
             }
             sc_ik_result retry = solve_from(&task, task.target, fresh);
             for (int j = 0; j < n; j++)
-                bend += fresh[j] * fresh[j];
+                bend += (fresh[j] - warm[j]) * (fresh[j] - warm[j]);
             int reached = retry.error <= tolerance, had = result.error <= tolerance;
             if ((reached && (!had || bend < best_bend)) ||
                 (!reached && !had && retry.error < result.error)) {

@@ -12,7 +12,8 @@ int main(void)
     sc_model *model = test_load_model("huntsman");
     CHECK(model != NULL);
     test_mesh ground = test_flat_ground(5);
-    sc_world *world = model ? test_world(&ground, 4) : NULL;
+    /* eight substeps a frame: a strike is seen within 1.5 % of the path */
+    sc_world *world = model ? test_world(&ground, 8) : NULL;
     test_mesh_free(&ground);
     CHECK(world != NULL);
     if (!world) {
@@ -48,7 +49,8 @@ int main(void)
         for (int l = 0; l < legs; l++) {
             if (states[l] == SC_LEG_STANCE && previous[l] == SC_LEG_SWING) {
                 strikes++;
-                /* the strike lands within one substep after half the path */
+                /* the strike lands just after half the path (one that let go a little above
+                   the ground lands a few substeps later) */
                 strikes_at_half += phases[l] >= 0.5 - 1e-9 && phases[l] <= 0.56;
                 lowest = fmin(lowest, phases[l]);
                 highest = fmax(highest, phases[l]);

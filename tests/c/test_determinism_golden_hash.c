@@ -16,7 +16,7 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x3085bf1631bb038bULL},
+    {"GNU-Release", 0x771582e911498e9dULL},
     {"Clang-Debug", 0x9bd88a4847ee3766ULL},
 };
 

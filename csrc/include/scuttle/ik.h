@@ -44,6 +44,12 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg, const sc_vec3 *parent_
 sc_vec3 sc_ik_leg_end(const sc_model *model, int leg, const sc_vec3 *parent_position,
                       const sc_quat *parent_rotation, double scale, const double *angles);
 
+/** Writes the world positions of leg's joints, then its end effector, for angles; returns their
+    number (joint_count + 1). */
+int sc_ik_leg_points(const sc_model *model, int leg, const sc_vec3 *parent_position,
+                     const sc_quat *parent_rotation, double scale, const double *angles,
+                     sc_vec3 *out_points);
+
 #ifdef __cplusplus
 }
 #endif
