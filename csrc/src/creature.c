@@ -698,6 +698,14 @@ static int sweep(const sc_creature *c, const sc_creature_env *env, sc_vec3 a, sc
     return 0;
 }
 
+/* whether a swinging foot is at its target node, or has been kept waiting for three frames */
+static int foot_caught_up(const sc_creature *c, const sc_creature_env *env, int leg)
+{
+    const sc_leg_sim *sim = &c->legs[leg];
+    return sim->lag <= 2 * c->foot_radius ||
+           (sim->touched && sim->touch_wait >= 3.0 * env->frame_dt - 1e-12);
+}
+
 /* a swing may anchor after a share of its path and two animation frames */
 static int swing_long_enough(const sc_leg_sim *sim, const sc_creature_env *env)
 {
@@ -723,8 +731,10 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             sc_vec3 coxa =
                 v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
             if (sim->touched) {
-                /* touched early: wait on the surface until the swing has lasted long enough */
-                if (swing_long_enough(sim, env)) {
+                /* touched: wait on the surface until the swing has lasted long enough and the
+                   foot, turning its joints at a bounded rate, has caught up with the node */
+                sim->touch_wait += dt;
+                if (swing_long_enough(sim, env) && foot_caught_up(c, env, i)) {
                     anchor(c, env, i, sim->touch_point, sim->touch_normal);
                     orient = 1;
                 }
@@ -739,11 +749,12 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                 if (!leg_reaches(c, i, position, rotation, point, normal)) {
                     sim->state = SC_LEG_SEARCH;
                     sim->search_probe = 0;
-                } else if (swing_long_enough(sim, env)) {
+                } else if (swing_long_enough(sim, env) && foot_caught_up(c, env, i)) {
                     anchor(c, env, i, point, normal);
                     orient = 1;
                 } else {
                     sim->touched = 1;
+                    sim->touch_wait = 0;
                     sim->touch_point = point;
                     sim->touch_normal = normal;
                 }
@@ -824,6 +835,21 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
     }
 }
 
+/* whether the chain of count points passes into a surface from its front */
+static int segments_enter_surface(const sc_creature_env *env, const sc_vec3 *points, int count)
+{
+    for (int k = 0; k + 1 < count; k++) {
+        sc_vec3 d = v3_sub(points[k + 1], points[k]), normal;
+        double length = v3_len(d), t;
+        if (length > 1e-12 &&
+            sc_query_raycast(env->query, points[k], v3_scale(d, 1.0 / length), length, &t,
+                             &normal) &&
+            v3_dot(normal, d) < 0)
+            return 1;
+    }
+    return 0;
+}
+
 /* solves leg's IK for the body at position and rotation from a warm start; returns the error */
 static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_vec3 position,
                         sc_quat rotation)
@@ -858,8 +884,8 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     sc_ik_solve_leg(c->model, i, &parent_pos, &parent_rot, c->scale, &target, &def, angles,
                     &result);
     /* a leg in the air turns no joint faster than MAX_JOINT_STEP a frame: it lags its target
-       node rather than snap, moving straight in joint space, unless that would take a joint or
-       the foot below the surface under it */
+       node rather than snap, moving straight in joint space, unless that would take a segment
+       through a surface */
     if (c->legs[i].state != SC_LEG_STANCE) {
         double largest = 0;
         for (int j = 0; j < leg->info.joint_count; j++)
@@ -872,11 +898,7 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
             sc_vec3 points[SC_MAX_LEG_JOINTS + 1];
             int count =
                 sc_ik_leg_points(c->model, i, &parent_pos, &parent_rot, c->scale, limited, points);
-            int above = 1;
-            for (int k = 1; k < count; k++)
-                above &= v3_dot(v3_sub(points[k], def.floor_point), def.floor_normal) >
-                         -0.25 * c->foot_radius;
-            if (above) {
+            if (!segments_enter_surface(env, points, count)) {
                 memcpy(angles, limited, sizeof(double) * (size_t)leg->info.joint_count);
                 result.end = points[count - 1];
                 result.error = v3_dist(result.end, target);
@@ -886,6 +908,7 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
     c->legs[i].shortfall = v3_sub(target, result.end);
     c->legs[i].reached = result.end;
+    c->legs[i].lag = v3_dist(result.end, target);
     return result.error;
 }
 

@@ -28,8 +28,10 @@ typedef struct sc_leg_sim {
     sc_vec3 lift;          /* fixed lift direction of a Bezier stride; zero: the body's up */
     double length, height; /* scale of the path's x and y, metres */
     double duration, elapsed;
-    double phase; /* elapsed / duration now, or at the strike that anchored the leg */
-    int touched;  /* struck early: resting on touch_point until the swing may end */
+    double phase;      /* elapsed / duration now, or at the strike that anchored the leg */
+    int touched;       /* struck early: resting on touch_point until the swing may end */
+    double touch_wait; /* seconds resting there so far */
+    double lag;        /* how far the foot the last IK solve reached is from its target */
     sc_vec3 touch_point, touch_normal;
     int search_probe;                          /* search reflex: probes tried so far */
     double angles[SC_MAX_LEG_JOINTS];          /* IK state, radians relative to rest */
