@@ -19,6 +19,8 @@
 #define MIN_SWING_PHASE 0.3
 /* the body's whiskers feel surfaces this far, as a share of initElev */
 #define WHISKER_SHARE 1.5
+/* ... and look for them once a frame this far */
+#define WHISKER_REACH_SHARE 2.5
 /* ... and the hull collides with what they feel closer than this share of initElev */
 #define HULL_GATE_SHARE 0.85
 /* ... and resist extension past this share of their reach */
@@ -589,17 +591,29 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
     double front = m->hull[7].x * c->scale, back = m->hull[0].x * c->scale;
     int felt = 0;
     double nearest = 1e300;
+    /* the whiskers query once a frame, a little farther than they feel; the substeps in between
+       measure the gap to the tangent plane found then */
+    int refresh = !c->whiskers_valid || c->whisker_age >= env->frame_dt - 1e-12;
     for (int k = 0; k < 3; k++) {
         sc_vec3 whisker =
             v3_madd(position, quat_rotate(rotation, v3(1, 0, 0)), front + (back - front) * k / 2.0);
-        sc_vec3 near_point, near_normal;
-        if (!sc_query_nearest(env->query, whisker, WHISKER_SHARE * target, &near_point,
-                              &near_normal))
+        whisker_contact *w = &c->whiskers[k];
+        if (refresh) {
+            sc_vec3 near_normal;
+            w->felt = sc_query_nearest(env->query, whisker, WHISKER_REACH_SHARE * target, &w->point,
+                                       &near_normal);
+            if (w->felt) {
+                sc_vec3 away = v3_sub(whisker, w->point);
+                w->dir = v3_len(away) > 1e-12 ? v3_norm(away) : near_normal;
+            }
+        }
+        if (!w->felt)
             continue;
-        sc_vec3 away = v3_sub(whisker, near_point);
-        double gap = v3_len(away);
+        double gap = v3_dot(v3_sub(whisker, w->point), w->dir);
+        if (gap > WHISKER_SHARE * target)
+            continue;
         nearest = fmin(nearest, gap);
-        sc_vec3 dir = gap > 1e-12 ? v3_scale(away, 1.0 / gap) : near_normal;
+        sc_vec3 dir = w->dir;
         double lift = omega_e * omega_e * (target - gap) -
                       2 * ELEVATION_ZETA * omega_e * v3_dot(velocity, dir);
         force = v3_madd(force, dir, c->mass * lift);
@@ -608,6 +622,11 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         if (into < 0)
             push_velocity = v3_madd(push_velocity, dir, -into);
     }
+    if (refresh) {
+        c->whiskers_valid = 1;
+        c->whisker_age = 0;
+    }
+    c->whisker_age += dt;
     /* and approaches a surface ahead no faster than it can settle initElev from it */
     double speed_now = v3_len(velocity), t;
     sc_vec3 ahead_normal;

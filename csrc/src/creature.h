@@ -38,6 +38,12 @@ typedef struct sc_leg_sim {
     double previous_angles[SC_MAX_LEG_JOINTS]; /* the IK's answer a frame earlier */
 } sc_leg_sim;
 
+/* what a body whisker found at the last query: a surface point and the direction away from it */
+typedef struct whisker_contact {
+    int felt;
+    sc_vec3 point, dir;
+} whisker_contact;
+
 /* one creature instance: the per-take state for a shared model */
 typedef struct sc_creature {
     const sc_model *model;
@@ -56,9 +62,12 @@ typedef struct sc_creature {
     sc_vec3 heading;     /* the last steering direction on the surface */
     int orient_accurate; /* 1 when the last update used the weighted plane fit */
     sc_orient_mode orient_mode;
-    double orient_swing_period; /* seconds between updates while a leg swings; 0: none */
-    double orient_clock;        /* seconds since the last update while a leg swings */
-    int settled;                /* 1 once a pose has been solved with every planted foot held */
+    double orient_swing_period;  /* seconds between updates while a leg swings; 0: none */
+    double orient_clock;         /* seconds since the last update while a leg swings */
+    int settled;                 /* 1 once a pose has been solved with every planted foot held */
+    whisker_contact whiskers[3]; /* front, middle, back; queried once a frame */
+    int whiskers_valid;
+    double whisker_age; /* seconds since the whiskers' last query */
     sc_vec3 settled_position;
     sc_quat settled_rotation; /* the body where it last stood with every planted foot held */
     sc_leg_sim legs[SC_MAX_LEGS];

@@ -16,7 +16,7 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xbd95f33393e48e01ULL},
+    {"GNU-Release", 0xbf8acbe73cb3db60ULL},
     {"Clang-Debug", 0x9bd88a4847ee3766ULL},
 };
 
