@@ -37,6 +37,8 @@
 #define UNREACHABLE_SHARE 0.002
 /* ... and a planted foot IK leaves farther than this share off its contact lets go */
 #define RELEASE_SHARE 0.01
+/* the fewest animation frames a swing spans */
+#define SWING_FRAMES 3
 /* the most a joint of a leg in the air turns in one frame, radians (the bone-rotation bound of
    the scenario suite is 30 degrees) */
 #define MAX_JOINT_STEP (28.0 * SC_PI / 180.0)
@@ -519,6 +521,18 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
     c->step_duration = sc_gait_step_duration(a->init_duration * c->time_scale,
                                              a->max_speed * c->scale / c->time_scale,
                                              shortest_stride, c->gait.duty_factor, speed);
+    /* a swing (half the path) spans SWING_FRAMES animation frames at least, so that the legs
+       move smoothly on screen; where the requested speed would need quicker strides than that,
+       the creature walks at the pace its strides allow */
+    double shortest_path = 2.0 * SWING_FRAMES * env->frame_dt;
+    if (c->step_duration < shortest_path) {
+        c->step_duration = shortest_path;
+        double pace = 2.0 * (1.0 - c->gait.duty_factor) * shortest_stride / shortest_path;
+        if (speed > pace) {
+            c->desired_velocity = v3_scale(c->desired_velocity, pace / speed);
+            speed = pace;
+        }
+    }
     int walking = speed > 0.02 * a->max_speed * c->scale / c->time_scale;
     if (walking) {
         double cycle = 0.5 * c->step_duration / (1.0 - c->gait.duty_factor);
@@ -892,6 +906,9 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     def.use_floor = 1;
     def.floor_point = c->legs[i].contact;
     def.floor_normal = c->legs[i].normal;
+    /* a planted leg takes no fresh answer that would turn a joint faster than a leg in the air */
+    if (c->legs[i].state == SC_LEG_STANCE)
+        def.max_restart_jump = MAX_JOINT_STEP;
     /* warm start where the joints are heading: last frame's change carried on */
     double *angles = c->legs[i].angles;
     for (int j = 0; j < leg->info.joint_count; j++) {

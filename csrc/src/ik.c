@@ -15,6 +15,7 @@ sc_ik_def sc_default_ik_def(void)
     def.damping = 0.02;
     def.rest_pull = 0.02;
     def.restarts = 9;
+    def.max_restart_jump = HUGE_VAL;
     def.use_floor = 0;
     def.floor_point = v3(0, 0, 0);
     def.floor_normal = v3(0, 0, 1);
@@ -246,8 +247,13 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
                 fresh[j] = start == 0 ? 0.0 : depth * (up ? joint->upper : joint->lower);
             }
             sc_ik_result retry = solve_from(&task, task.target, fresh);
-            for (int j = 0; j < n; j++)
+            int jump = 0;
+            for (int j = 0; j < n; j++) {
                 bend += (fresh[j] - warm[j]) * (fresh[j] - warm[j]);
+                jump |= fabs(fresh[j] - warm[j]) > def->max_restart_jump;
+            }
+            if (jump)
+                continue;
             int reached = retry.error <= tolerance, had = result.error <= tolerance;
             if ((reached && (!had || bend < best_bend)) ||
                 (!reached && !had && retry.error < result.error)) {

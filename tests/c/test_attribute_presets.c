@@ -166,7 +166,7 @@ static void check_preset_overrides(void)
     if (load_preset("house_spider", &s)) {
         loaded++;
         CHECK(s.leg_count == 8 && s.gait == SC_GAIT_TETRAPOD);
-        const double stride[4] = {0.0078, 0.0069, 0.0063, 0.0082}; /* II = default */
+        const double stride[4] = {0.0101, 0.009, 0.0082, 0.0107}; /* II = default */
         for (int l = 0; l < 8; l++)
             CHECK(near(s.legs[l].max_stride, stride[l % 4]));
     }

@@ -16,7 +16,7 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xbf8acbe73cb3db60ULL},
+    {"GNU-Release", 0xc063b828d8f1a005ULL},
     {"Clang-Debug", 0x9bd88a4847ee3766ULL},
 };
 

@@ -14,12 +14,14 @@ typedef struct sc_ik_def {
     int max_iterations; /* per solve, default 64 */
     double
         tolerance; /* stop when the foot is this close to the target, as a fraction of leg length */
-    double damping;       /* lambda of damped least squares, as a fraction of leg length */
-    double rest_pull;     /* null-space pull toward the rest pose per iteration, 0..1 */
-    int restarts;         /* fresh starts tried when the warm start misses, default 9 */
-    int use_floor;        /* keep the joints above the plane through floor_point */
-    sc_vec3 floor_point;  /* a point of the surface under the leg, world */
-    sc_vec3 floor_normal; /* its unit normal, pointing away from the surface */
+    double damping;          /* lambda of damped least squares, as a fraction of leg length */
+    double rest_pull;        /* null-space pull toward the rest pose per iteration, 0..1 */
+    int restarts;            /* fresh starts tried when the warm start misses, default 9 */
+    double max_restart_jump; /* radians: a fresh start's answer is taken only if no joint
+                                ends farther than this from the warm start; default: any */
+    int use_floor;           /* keep the joints above the plane through floor_point */
+    sc_vec3 floor_point;     /* a point of the surface under the leg, world */
+    sc_vec3 floor_normal;    /* its unit normal, pointing away from the surface */
 } sc_ik_def;
 
 /** Returns the default IK settings. */
