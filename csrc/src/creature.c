@@ -35,6 +35,14 @@
 #define UNREACHABLE_SHARE 0.002
 /* ... and a planted foot IK leaves farther than this share off its contact lets go */
 #define RELEASE_SHARE 0.01
+/* a foot on a prop lets go when the prop has turned its surface this far (degrees) */
+#define PROP_TIP_DEG 35.0
+/* a foot that strikes a surface too steep to hold slides down it this long (s at scale 1) */
+#define SLIP_TIME 0.15
+/* ... over this share of the leg's length */
+#define SLIP_SHARE 0.4
+/* while falling, feet do not take hold of surfaces facing down more than this (cosine) */
+#define OVERHANG_COS 0.1
 
 double sc_creature_random(sc_creature *c)
 {
@@ -63,10 +71,97 @@ static sc_vec3 foot_of(const sc_creature *c, const sc_creature_env *env, int leg
     return v3_madd(sc_physics_position(env->physics, sim->body), up, -c->foot_radius);
 }
 
+/* the prop and material of the surface at point; the default material when the world has no
+   materials or props (then nothing is looked up) */
+static void surface_at(const sc_creature_env *env, sc_vec3 point, double radius, int *prop,
+                       int *material)
+{
+    *prop = -1;
+    *material = 0;
+    if (!env->surfaces.any)
+        return;
+    sc_query_hit hit;
+    if (!sc_query_nearest_hit(env->query, point, radius, NULL, NULL, &hit))
+        return;
+    if (hit.prop >= 0) {
+        *prop = hit.prop;
+        *material = env->surfaces.prop_material[hit.prop];
+    } else if (hit.mesh >= 0) {
+        *material = env->surfaces.mesh_material[hit.mesh];
+    }
+}
+
+/* newtons a foot on material holds against pulling off */
+static double material_adhesion(const sc_creature_env *env, int material)
+{
+    return env->surfaces.any ? env->surfaces.materials[material].adhesion
+                             : sc_default_material_def().adhesion;
+}
+
+/* whether a foot slides off a surface with this normal: steeper than the material allows */
+static int too_steep(const sc_creature_env *env, int material, sc_vec3 normal)
+{
+    if (!env->surfaces.any)
+        return 0;
+    double slip = env->surfaces.materials[material].slip_angle_deg;
+    if (slip >= 180)
+        return 0;
+    double g = v3_len(env->gravity);
+    if (g < 1e-12)
+        return 0;
+    double cosine = -v3_dot(normal, env->gravity) / g;
+    double steepness = acos(cosine > 1 ? 1 : cosine < -1 ? -1 : cosine) * 180.0 / SC_PI;
+    return steepness > slip;
+}
+
+/* adhesion: a falling creature's feet take no hold on surfaces facing down */
+static int may_anchor(const sc_creature *c, const sc_creature_env *env, sc_vec3 normal)
+{
+    double g = v3_len(env->gravity);
+    return !c->detached || g < 1e-12 || v3_dot(normal, env->gravity) / g <= OVERHANG_COS;
+}
+
+/* a foot striking a dusty surface: where, how fast and how much dust it kicks up */
+static void record_strike(const sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 point,
+                          sc_vec3 normal, int material, double speed)
+{
+    if (!env->surfaces.any || !env->strikes)
+        return;
+    double dust = env->surfaces.materials[material].dust;
+    sc_strike_sink *sink = env->strikes;
+    if (!(dust > 0) || sink->count >= sink->capacity)
+        return;
+    sc_strike *s = &sink->items[sink->count++];
+    s->creature = c->id;
+    s->leg = leg;
+    s->material = material;
+    s->position[0] = point.x, s->position[1] = point.y, s->position[2] = point.z;
+    s->normal[0] = normal.x, s->normal[1] = normal.y, s->normal[2] = normal.z;
+    s->speed = speed;
+    s->amount = dust * speed;
+}
+
 static void anchor(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 point,
                    sc_vec3 normal)
 {
     sc_leg_sim *sim = &c->legs[leg];
+    sim->prop = -1;
+    sim->slipping = 0;
+    if (env->surfaces.any) {
+        /* on a moving prop the foot keeps its place in the prop's frame */
+        int prop;
+        surface_at(env, point, 2 * c->foot_radius, &prop, &sim->material);
+        sim->anchor_normal = normal;
+        if (prop >= 0 && sc_physics_prop_dynamic(env->physics, prop)) {
+            sc_vec3 pp;
+            sc_quat pq;
+            sc_physics_prop_pose(env->physics, prop, &pp, &pq);
+            sc_quat inverse = quat_conj(pq);
+            sim->prop = prop;
+            sim->local_contact = quat_rotate(inverse, v3_sub(point, pp));
+            sim->local_normal = quat_rotate(inverse, normal);
+        }
+    }
     sim->state = SC_LEG_STANCE;
     sim->phase = sim->duration > 0 ? sim->elapsed / sim->duration : 0.0;
     sim->contact = point;
@@ -89,6 +184,8 @@ sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creat
         return sc_fail(SC_ERR_INVALID, err, err_len,
                        "creature position and heading must be finite");
     c->model = model;
+    for (int i = 0; i < SC_MAX_LEGS; i++)
+        c->legs[i].prop = -1;
     c->scale = def->scale;
     c->time_scale = sqrt(def->scale);
     c->rng = def->seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL;
@@ -128,6 +225,7 @@ sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creat
     /* body: a box hull around the body bones, scaled */
     sc_vec3 lo = v3_scale(model->hull[0], c->scale), hi = v3_scale(model->hull[7], c->scale);
     c->body = sc_physics_add_hull_body(env->physics, c->mass, lo, hi, position, rotation);
+    c->hull_radius = fmax(v3_len(lo), v3_len(hi));
     double mean_length = 0;
     for (int i = 0; i < model->leg_count; i++)
         mean_length += model->legs[i].info.length / model->leg_count;
@@ -433,6 +531,8 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     }
     sim->elapsed = 0;
     sim->touched = 0;
+    sim->slipping = 0;
+    sim->prop = -1;
     sim->state = SC_LEG_SWING;
     sim->pending = 0;
     sim->search_probe = 0;
@@ -505,6 +605,14 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
             continue;
         sim->unreachable = 0;
         swinging++;
+        if (sim->slipping > 0) {
+            /* sliding down a surface too steep to hold, along it */
+            sc_vec3 down = v3_norm_or(v3_reject(env->gravity, sim->touch_normal), v3(0, 0, 0));
+            double speed =
+                SLIP_SHARE * m->legs[i].info.length * c->scale / (SLIP_TIME * c->time_scale);
+            sc_physics_set_velocity(env->physics, sim->body, v3_scale(down, speed));
+            continue;
+        }
         if (sim->touched) {
             sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
             continue;
@@ -585,6 +693,13 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
     /* the legs carry the body's weight while enough feet are anchored */
     double carried = anchored >= 3 ? 1.0 : anchored / 3.0;
     force = v3_madd(force, env->gravity, -c->mass * carried);
+    /* ... and pass it on to the props they stand on */
+    if (env->surfaces.any && anchored > 0)
+        for (int i = 0; i < n; i++)
+            if (c->legs[i].state == SC_LEG_STANCE && c->legs[i].prop >= 0)
+                sc_physics_prop_add_force_at(env->physics, c->legs[i].prop,
+                                             v3_scale(env->gravity, c->mass * carried / anchored),
+                                             c->legs[i].contact);
 
     /* push: each stride pushes toward the requested velocity; with no stride the feet brake */
     sc_vec3 along = v3_reject(velocity, up);
@@ -615,6 +730,9 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         held |= c->legs[i].state == SC_LEG_STANCE && (c->legs[i].flags & SC_FLAG_STRETCHED);
     sc_vec3 wanted = swinging && !held ? push_velocity : v3(0, 0, 0);
     force = v3_madd(force, v3_sub(wanted, along), c->mass / (PUSH_TAU * c->time_scale));
+    /* a creature whose feet let go falls: no leg holds it up or pushes it */
+    if (c->detached)
+        force = v3(0, 0, 0);
     sc_physics_add_force(env->physics, c->body, force);
 
     /* orientation module torque */
@@ -661,9 +779,30 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
     int orient = 0;
     for (int i = 0; i < n; i++) {
         sc_leg_sim *sim = &c->legs[i];
+        if (sim->state == SC_LEG_STANCE && sim->prop >= 0) {
+            /* a foot on a prop moves with it, and lets go when the prop tips too far */
+            sc_vec3 pp;
+            sc_quat pq;
+            sc_physics_prop_pose(env->physics, sim->prop, &pp, &pq);
+            sim->contact = v3_add(pp, quat_rotate(pq, sim->local_contact));
+            sim->normal = quat_rotate(pq, sim->local_normal);
+            sc_physics_set_position(env->physics, sim->body,
+                                    v3_madd(sim->contact, sim->normal, c->foot_radius));
+            if (v3_dot(sim->normal, sim->anchor_normal) < cos(PROP_TIP_DEG * SC_PI / 180.0)) {
+                start_stride(c, env, i, position, rotation,
+                             m->attributes.init_duration * c->time_scale);
+                continue;
+            }
+        }
         sc_vec3 now = sc_physics_position(env->physics, sim->body);
         sc_vec3 point, normal;
-        if (sim->state == SC_LEG_SWING) {
+        if (sim->state == SC_LEG_SWING && sim->slipping > 0) {
+            /* sliding off: when the slide is over, the stride retracts and tries again */
+            sim->slipping -= dt;
+            if (sim->slipping <= 0)
+                start_stride(c, env, i, position, rotation,
+                             m->attributes.init_duration * c->time_scale);
+        } else if (sim->state == SC_LEG_SWING) {
             /* anchoring: the stride ends where the target node strikes a surface (§5.4) */
             sim->elapsed += dt;
             sim->phase = sim->elapsed / sim->duration;
@@ -678,7 +817,18 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             } else if (sweep(c, env, sim->previous, now, &point, &normal) &&
                        v3_dot(normal, v3_sub(coxa, point)) > 0 &&
                        !(sim->phase < 0.2 && v3_dist(point, sim->origin) < 3 * c->foot_radius)) {
-                if (swing_long_enough(sim, env)) {
+                int struck_prop, struck_material;
+                surface_at(env, point, 2 * c->foot_radius, &struck_prop, &struck_material);
+                sim->material = struck_material;
+                record_strike(c, env, i, point, normal, struck_material,
+                              v3_dist(now, sim->previous) / dt);
+                if (too_steep(env, struck_material, normal) || !may_anchor(c, env, normal)) {
+                    /* the foot finds no hold: it slides down the surface, then retracts */
+                    sim->slipping = SLIP_TIME * c->time_scale;
+                    sim->touch_normal = normal;
+                    sc_physics_set_position(env->physics, sim->body,
+                                            v3_madd(point, normal, c->foot_radius));
+                } else if (swing_long_enough(sim, env)) {
                     anchor(c, env, i, point, normal);
                     orient = 1;
                 } else {
@@ -697,6 +847,8 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
         } else if (sim->state == SC_LEG_SEARCH) {
             /* search reflex: probe in widening circles; give up by retracting to the rest place */
             int found = sc_reflex_search(c, env, i, position, rotation, &point, &normal);
+            if (found > 0 && !may_anchor(c, env, normal))
+                found = 0;
             if (found > 0) {
                 anchor(c, env, i, point, normal);
                 orient = 1;
@@ -719,6 +871,36 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
     }
     if (orient)
         sc_orient_update(c, position, rotation);
+
+    /* adhesion: the anchored feet hold the body against pulling off their surfaces up to their
+       materials' limit; beyond it they all let go and the creature falls */
+    int holding = 0;
+    double capacity = 0;
+    sc_vec3 normals = v3(0, 0, 0);
+    for (int i = 0; i < n; i++) {
+        if (c->legs[i].state != SC_LEG_STANCE)
+            continue;
+        holding++;
+        capacity += material_adhesion(env, c->legs[i].material);
+        normals = v3_add(normals, c->legs[i].normal);
+    }
+    if (c->detached && holding >= 3)
+        c->detached = 0;
+    if (!c->detached && holding > 0 &&
+        c->mass * v3_dot(env->gravity, v3_scale(normals, 1.0 / holding)) > capacity) {
+        c->detached = 1;
+        for (int i = 0; i < n; i++) {
+            sc_leg_sim *sim = &c->legs[i];
+            if (sim->state != SC_LEG_STANCE)
+                continue;
+            sim->state = SC_LEG_SEARCH;
+            sim->search_probe = 0;
+            sim->prop = -1;
+            sc_physics_set_kinematic(env->physics, sim->body, 0);
+            sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
+        }
+        return;
+    }
 
     /* the anchored legs are the body's tethers: where the body has drifted past a leg's reach,
        it is put back within it, and loses its speed away from that foot */

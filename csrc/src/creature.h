@@ -6,6 +6,7 @@
 #include "physics.h"
 #include "query.h"
 #include "scuttle/gait.h"
+#include "scuttle/material.h"
 #include "scuttle/stride.h"
 #include "scuttle/world.h"
 
@@ -30,7 +31,14 @@ typedef struct sc_leg_sim {
     double phase; /* elapsed / duration now, or at the strike that anchored the leg */
     int touched;  /* struck early: resting on touch_point until the swing may end */
     sc_vec3 touch_point, touch_normal;
-    int search_probe;                          /* search reflex: probes tried so far */
+    int search_probe; /* search reflex: probes tried so far */
+    /* the surface the foot stands on */
+    int prop;              /* the prop it is anchored on, or -1 */
+    int material;          /* material of the surface last struck */
+    sc_vec3 local_contact; /* contact in the prop's frame, while anchored on a prop */
+    sc_vec3 local_normal;  /* normal in the prop's frame */
+    sc_vec3 anchor_normal; /* world normal when it anchored: a prop tipping turns it away */
+    double slipping;       /* seconds left sliding down a surface too steep to hold */
     double angles[SC_MAX_LEG_JOINTS];          /* IK state, radians relative to rest */
     double previous_angles[SC_MAX_LEG_JOINTS]; /* the IK's answer a frame earlier */
 } sc_leg_sim;
@@ -38,6 +46,9 @@ typedef struct sc_leg_sim {
 /* one creature instance: the per-take state for a shared model */
 typedef struct sc_creature {
     const sc_model *model;
+    int id;             /* index in its world */
+    double hull_radius; /* bounding sphere of the body hull, metres */
+    int detached;       /* adhesion failed: falling until three feet hold again */
     double scale;
     double time_scale; /* durations scale with sqrt(scale) (dynamic similarity) */
     uint64_t rng;
@@ -56,12 +67,29 @@ typedef struct sc_creature {
     double *bone_rotations; /* [4 * bone_count], refreshed by sc_creature_solve_pose */
 } sc_creature;
 
+/* the world's materials and which surface has which; all NULL while none was defined and no
+   prop was added (then every surface is the default material) */
+typedef struct sc_surfaces {
+    const sc_material_def *materials;
+    const int *mesh_material; /* per static mesh */
+    const int *prop_material; /* per prop */
+    int any;
+} sc_surfaces;
+
+/* dusty strikes collected during one sc_world_step */
+typedef struct sc_strike_sink {
+    sc_strike *items;
+    int count, capacity;
+} sc_strike_sink;
+
 /* everything a creature's modules may touch in its world */
 typedef struct sc_creature_env {
     sc_physics *physics;
     const sc_query *query;
     sc_vec3 gravity;
     double frame_dt; /* the caller's step (one animation frame): a swing spans at least two */
+    sc_surfaces surfaces;
+    sc_strike_sink *strikes;
 } sc_creature_env;
 
 /* places a new creature on the surface nearest def->position and creates its bodies */

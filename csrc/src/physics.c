@@ -1,10 +1,12 @@
 /* ODE adapter: the only file that includes ODE; bodies, static trimeshes and contact handling. */
+#include <math.h>
 #include <ode/ode.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "error.h"
 #include "physics.h"
+#include "scuttle/material.h"
 #include "vecmath.h"
 
 #define PHYSICS_MAX_MESHES 1024
@@ -15,7 +17,19 @@ typedef struct physics_mesh {
     dGeomID geom;
     double *vertices;
     dTriIndex *indices;
+    int material; /* the geom's data points here */
 } physics_mesh;
+
+/* a prop: a rigid body (or a static geom) with the arrays its shape keeps alive */
+typedef struct physics_prop {
+    dBodyID body; /* NULL for a static prop */
+    dGeomID geom;
+    sc_vec3 com;  /* centre of mass in the prop's frame: the body sits there */
+    int material; /* the geom's data points here */
+    dReal *planes, *points;
+    unsigned *polygons;
+    physics_mesh mesh; /* a static mesh prop's trimesh */
+} physics_prop;
 
 /* a box hull in ODE's convex form: planes, points and polygons stay alive with the geom */
 typedef struct physics_hull {
@@ -36,6 +50,11 @@ struct sc_physics {
     unsigned long random_seed; /* this world's state of ODE's solver randomisation */
     int mesh_count;
     physics_mesh meshes[PHYSICS_MAX_MESHES];
+    int prop_capacity;
+    int prop_count;
+    physics_prop *props;
+    double friction[SC_MAX_MATERIALS]; /* per material id */
+    double restitution[SC_MAX_MATERIALS];
 };
 
 /* ODE reports problems through handlers; by default its errors abort the host, so they are kept
@@ -75,6 +94,7 @@ sc_status sc_physics_create(sc_vec3 gravity, int max_bodies, sc_physics **out, c
         return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory creating the physics world");
     }
     p->body_capacity = max_bodies;
+    p->friction[0] = 0.8;
     p->world = dWorldCreate();
     p->space = dHashSpaceCreate(0);
     p->contacts = dJointGroupCreate(0);
@@ -115,6 +135,8 @@ sc_status sc_physics_add_static_mesh(sc_physics *p, const double *positions, int
                                 3 * triangle_count, 3 * sizeof(dTriIndex));
     dGeomTriMeshDataPreprocess2(m->data, 1U << dTRIDATAPREPROCESS_BUILD_FACE_ANGLES, NULL);
     m->geom = dCreateTriMesh(p->space, m->data, NULL, NULL, NULL);
+    m->material = 0;
+    dGeomSetData(m->geom, &m->material);
     p->mesh_count++;
     return SC_OK;
 }
@@ -270,15 +292,27 @@ static void near_callback(void *data, dGeomID a, dGeomID b)
 {
     sc_physics *p = data;
     dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
-    if (!ba && !bb)
+    /* nothing to do unless one side is an awake body (a sleeping prop wakes when an awake body
+       touches it: ODE enables bodies joined to awake ones) */
+    if ((!ba || !dBodyIsEnabled(ba)) && (!bb || !dBodyIsEnabled(bb)))
         return;
+    /* the material pair: geometric mean of the frictions, the larger restitution */
+    const int *da = dGeomGetData(a), *db = dGeomGetData(b);
+    int ma = da ? *da : 0, mb = db ? *db : 0;
+    double mu = ma == mb ? p->friction[ma] : sqrt(p->friction[ma] * p->friction[mb]);
+    double bounce = fmax(p->restitution[ma], p->restitution[mb]);
     dContactGeom geoms[PHYSICS_CONTACTS_PER_PAIR];
     int n = dCollide(a, b, PHYSICS_CONTACTS_PER_PAIR, geoms, sizeof(dContactGeom));
     for (int i = 0; i < n; i++) {
         dContact contact;
         memset(&contact, 0, sizeof contact);
         contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
-        contact.surface.mu = 0.8;
+        if (bounce > 0) {
+            contact.surface.mode |= dContactBounce;
+            contact.surface.bounce = bounce;
+            contact.surface.bounce_vel = 0.05;
+        }
+        contact.surface.mu = mu;
         contact.surface.soft_erp = 0.3;
         contact.surface.soft_cfm = 1e-5;
         contact.geom = geoms[i];
@@ -309,10 +343,270 @@ void sc_physics_free(sc_physics *p)
         free(p->meshes[i].vertices);
         free(p->meshes[i].indices);
     }
+    for (int i = 0; i < p->prop_count; i++) {
+        physics_prop *prop = &p->props[i];
+        dGeomDestroy(prop->geom);
+        if (prop->body)
+            dBodyDestroy(prop->body);
+        if (prop->mesh.data)
+            dGeomTriMeshDataDestroy(prop->mesh.data);
+        free(prop->mesh.vertices);
+        free(prop->mesh.indices);
+        free(prop->planes);
+        free(prop->points);
+        free(prop->polygons);
+    }
+    free(p->props);
     dSpaceDestroy(p->space);
     dWorldDestroy(p->world);
     free(p->bodies);
     free(p->geoms);
     free(p->hulls);
     free(p);
+}
+
+void sc_physics_set_material(sc_physics *p, int material, double friction, double restitution)
+{
+    p->friction[material] = friction;
+    p->restitution[material] = restitution;
+}
+
+void sc_physics_set_mesh_material(sc_physics *p, int mesh, int material)
+{
+    p->meshes[mesh].material = material;
+}
+
+/* a convex hull for ODE from its triangles: every triangle a face, turned to face away from the
+   centroid; points are shifted by -com */
+static int build_convex(physics_prop *prop, const sc_prop_def *def, sc_vec3 com)
+{
+    int nv = def->vertex_count, nt = def->triangle_count;
+    prop->points = malloc(sizeof(dReal) * 3 * (size_t)nv);
+    prop->planes = malloc(sizeof(dReal) * 4 * (size_t)nt);
+    prop->polygons = malloc(sizeof(unsigned) * 4 * (size_t)nt);
+    if (!prop->points || !prop->planes || !prop->polygons)
+        return 0;
+    sc_vec3 centre = v3(0, 0, 0);
+    for (int i = 0; i < nv; i++) {
+        const double *v = def->positions + 3 * i;
+        centre = v3_add(centre, v3(v[0], v[1], v[2]));
+        prop->points[3 * i] = v[0] - com.x;
+        prop->points[3 * i + 1] = v[1] - com.y;
+        prop->points[3 * i + 2] = v[2] - com.z;
+    }
+    centre = v3_sub(v3_scale(centre, 1.0 / nv), com);
+    for (int t = 0; t < nt; t++) {
+        int i0 = def->triangles[3 * t], i1 = def->triangles[3 * t + 1],
+            i2 = def->triangles[3 * t + 2];
+        sc_vec3 a = v3(prop->points[3 * i0], prop->points[3 * i0 + 1], prop->points[3 * i0 + 2]);
+        sc_vec3 b = v3(prop->points[3 * i1], prop->points[3 * i1 + 1], prop->points[3 * i1 + 2]);
+        sc_vec3 c = v3(prop->points[3 * i2], prop->points[3 * i2 + 1], prop->points[3 * i2 + 2]);
+        sc_vec3 n = v3_norm(v3_cross(v3_sub(b, a), v3_sub(c, a)));
+        if (v3_dot(n, v3_sub(a, centre)) < 0) {
+            int swap = i1;
+            i1 = i2;
+            i2 = swap;
+            n = v3_scale(n, -1);
+        }
+        prop->planes[4 * t] = n.x;
+        prop->planes[4 * t + 1] = n.y;
+        prop->planes[4 * t + 2] = n.z;
+        prop->planes[4 * t + 3] = v3_dot(n, a);
+        prop->polygons[4 * t] = 3;
+        prop->polygons[4 * t + 1] = (unsigned)i0;
+        prop->polygons[4 * t + 2] = (unsigned)i1;
+        prop->polygons[4 * t + 3] = (unsigned)i2;
+    }
+    return 1;
+}
+
+/* centre of mass of a closed triangle mesh of uniform density (signed tetrahedra) */
+static sc_vec3 mesh_centroid(const sc_prop_def *def)
+{
+    sc_vec3 o = v3(def->positions[0], def->positions[1], def->positions[2]);
+    sc_vec3 sum = v3(0, 0, 0);
+    double volume = 0;
+    for (int t = 0; t < def->triangle_count; t++) {
+        const int32_t *tri = def->triangles + 3 * t;
+        const double *pa = def->positions + 3 * tri[0], *pb = def->positions + 3 * tri[1],
+                     *pc = def->positions + 3 * tri[2];
+        sc_vec3 a = v3(pa[0], pa[1], pa[2]), b = v3(pb[0], pb[1], pb[2]),
+                c = v3(pc[0], pc[1], pc[2]);
+        double v = v3_dot(v3_sub(a, o), v3_cross(v3_sub(b, o), v3_sub(c, o))) / 6.0;
+        sum = v3_madd(sum, v3_add(v3_add(o, a), v3_add(b, c)), v / 4.0);
+        volume += v;
+    }
+    if (fabs(volume) < 1e-15)
+        return v3(0, 0, 0);
+    return v3_scale(sum, 1.0 / volume);
+}
+
+sc_status sc_physics_add_prop(sc_physics *p, const sc_prop_def *def, int capacity, int *out_id,
+                              char *err, size_t err_len)
+{
+    if (!p->props) {
+        p->props = calloc((size_t)capacity, sizeof *p->props);
+        if (!p->props)
+            return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory adding a prop");
+        p->prop_capacity = capacity;
+    }
+    if (p->prop_count >= p->prop_capacity)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "more than %d props", p->prop_capacity);
+    physics_prop *prop = &p->props[p->prop_count];
+    memset(prop, 0, sizeof *prop);
+    sc_vec3 s = def->size;
+    sc_vec3 lo = v3(1e300, 1e300, 1e300), hi = v3(-1e300, -1e300, -1e300);
+    switch (def->shape) {
+    case SC_SHAPE_BOX:
+        prop->geom = dCreateBox(p->space, s.x, s.y, s.z);
+        break;
+    case SC_SHAPE_SPHERE:
+        prop->geom = dCreateSphere(p->space, s.x);
+        break;
+    case SC_SHAPE_CAPSULE:
+        prop->geom = dCreateCapsule(p->space, s.x, s.z);
+        break;
+    case SC_SHAPE_CYLINDER:
+        prop->geom = dCreateCylinder(p->space, s.x, s.z);
+        break;
+    case SC_SHAPE_CONVEX:
+        if (def->dynamic)
+            prop->com = mesh_centroid(def);
+        if (!build_convex(prop, def, prop->com)) {
+            free(prop->planes);
+            free(prop->points);
+            free(prop->polygons);
+            return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory adding a prop");
+        }
+        prop->geom = dCreateConvex(p->space, prop->planes, (unsigned)def->triangle_count,
+                                   prop->points, (unsigned)def->vertex_count, prop->polygons);
+        for (int i = 0; i < def->vertex_count; i++) {
+            sc_vec3 v = v3(prop->points[3 * i], prop->points[3 * i + 1], prop->points[3 * i + 2]);
+            lo = v3(fmin(lo.x, v.x), fmin(lo.y, v.y), fmin(lo.z, v.z));
+            hi = v3(fmax(hi.x, v.x), fmax(hi.y, v.y), fmax(hi.z, v.z));
+        }
+        break;
+    case SC_SHAPE_MESH: {
+        physics_mesh *m = &prop->mesh;
+        m->vertices = malloc(sizeof(double) * 3 * (size_t)def->vertex_count);
+        m->indices = malloc(sizeof(dTriIndex) * 3 * (size_t)def->triangle_count);
+        if (!m->vertices || !m->indices) {
+            free(m->vertices);
+            free(m->indices);
+            m->vertices = NULL;
+            m->indices = NULL;
+            return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory adding a prop");
+        }
+        memcpy(m->vertices, def->positions, sizeof(double) * 3 * (size_t)def->vertex_count);
+        for (int i = 0; i < 3 * def->triangle_count; i++)
+            m->indices[i] = (dTriIndex)def->triangles[i];
+        m->data = dGeomTriMeshDataCreate();
+        dGeomTriMeshDataBuildDouble(m->data, m->vertices, 3 * sizeof(double), def->vertex_count,
+                                    m->indices, 3 * def->triangle_count, 3 * sizeof(dTriIndex));
+        dGeomTriMeshDataPreprocess2(m->data, 1U << dTRIDATAPREPROCESS_BUILD_FACE_ANGLES, NULL);
+        prop->geom = dCreateTriMesh(p->space, m->data, NULL, NULL, NULL);
+        break;
+    }
+    }
+    prop->material = def->material;
+    dGeomSetData(prop->geom, &prop->material);
+    dQuaternion q = {def->rotation.w, def->rotation.x, def->rotation.y, def->rotation.z};
+    sc_vec3 at = v3_add(def->position, quat_rotate(def->rotation, prop->com));
+    if (def->dynamic) {
+        dMass mass;
+        switch (def->shape) {
+        case SC_SHAPE_SPHERE:
+            dMassSetSphereTotal(&mass, def->mass, s.x);
+            break;
+        case SC_SHAPE_CAPSULE:
+            dMassSetCapsuleTotal(&mass, def->mass, 3, s.x, s.z);
+            break;
+        case SC_SHAPE_CYLINDER:
+            dMassSetCylinderTotal(&mass, def->mass, 3, s.x, s.z);
+            break;
+        case SC_SHAPE_CONVEX:
+            /* a hull's inertia is taken as that of its bounding box about its centre of mass */
+            dMassSetBoxTotal(&mass, def->mass, fmax(hi.x - lo.x, 1e-6), fmax(hi.y - lo.y, 1e-6),
+                             fmax(hi.z - lo.z, 1e-6));
+            break;
+        default:
+            dMassSetBoxTotal(&mass, def->mass, s.x, s.y, s.z);
+            break;
+        }
+        prop->body = dBodyCreate(p->world);
+        dBodySetMass(prop->body, &mass);
+        dGeomSetBody(prop->geom, prop->body);
+        dBodySetPosition(prop->body, at.x, at.y, at.z);
+        dBodySetQuaternion(prop->body, q);
+        /* props at rest go to sleep, so that a settled pile costs nothing and does not creep */
+        dBodySetAutoDisableFlag(prop->body, 1);
+        dBodySetAutoDisableSteps(prop->body, 20);
+    } else {
+        dGeomSetPosition(prop->geom, at.x, at.y, at.z);
+        dGeomSetQuaternion(prop->geom, q);
+    }
+    *out_id = p->prop_count++;
+    /* the step's working memory grows with the bodies: reserve it now, not while stepping */
+    dWorldStepReserveInfo reserve = {
+        sizeof reserve, 1.5f, 4096u * (unsigned)(p->body_capacity + p->prop_count) + 262144u};
+    dWorldSetStepMemoryReservationPolicy(p->world, &reserve);
+    return SC_OK;
+}
+
+int sc_physics_prop_dynamic(const sc_physics *p, int prop)
+{
+    return p->props[prop].body != NULL;
+}
+
+int sc_physics_prop_awake(const sc_physics *p, int prop)
+{
+    return p->props[prop].body && dBodyIsEnabled(p->props[prop].body);
+}
+
+void sc_physics_prop_pose(const sc_physics *p, int prop, sc_vec3 *position, sc_quat *rotation)
+{
+    const physics_prop *pr = &p->props[prop];
+    const dReal *v, *q;
+    if (pr->body) {
+        v = dBodyGetPosition(pr->body);
+        q = dBodyGetQuaternion(pr->body);
+    } else {
+        v = dGeomGetPosition(pr->geom);
+        dQuaternion gq;
+        dGeomGetQuaternion(pr->geom, gq);
+        *rotation = quat(gq[0], gq[1], gq[2], gq[3]);
+        *position = v3_sub(v3(v[0], v[1], v[2]), quat_rotate(*rotation, pr->com));
+        return;
+    }
+    *rotation = quat(q[0], q[1], q[2], q[3]);
+    *position = v3_sub(v3(v[0], v[1], v[2]), quat_rotate(*rotation, pr->com));
+}
+
+sc_vec3 sc_physics_prop_point_velocity(const sc_physics *p, int prop, sc_vec3 point)
+{
+    const physics_prop *pr = &p->props[prop];
+    if (!pr->body)
+        return v3(0, 0, 0);
+    dVector3 v;
+    dBodyGetPointVel(pr->body, point.x, point.y, point.z, v);
+    return v3(v[0], v[1], v[2]);
+}
+
+void sc_physics_prop_add_force_at(sc_physics *p, int prop, sc_vec3 force, sc_vec3 point)
+{
+    dBodyID b = p->props[prop].body;
+    if (!b)
+        return;
+    dBodyEnable(b);
+    dBodyAddForceAtPos(b, force.x, force.y, force.z, point.x, point.y, point.z);
+}
+
+void sc_physics_prop_set_velocity(sc_physics *p, int prop, sc_vec3 linear, sc_vec3 angular)
+{
+    dBodyID b = p->props[prop].body;
+    if (!b)
+        return;
+    dBodyEnable(b);
+    dBodySetLinearVel(b, linear.x, linear.y, linear.z);
+    dBodySetAngularVel(b, angular.x, angular.y, angular.z);
 }

@@ -4,6 +4,7 @@
 #define SCUTTLE_PHYSICS_H
 
 #include "scuttle/base.h"
+#include "scuttle/props.h"
 
 typedef struct sc_physics sc_physics;
 
@@ -45,6 +46,34 @@ double sc_physics_inertia(const sc_physics *physics, int body);
 
 /* collides hulls with the environment and each other, then advances by dt */
 void sc_physics_step(sc_physics *physics, double dt);
+
+/* sets a material's contact friction and restitution (materials are ids < SC_MAX_MATERIALS) */
+void sc_physics_set_material(sc_physics *physics, int material, double friction,
+                             double restitution);
+
+/* gives the mesh-th static mesh a material */
+void sc_physics_set_mesh_material(sc_physics *physics, int mesh, int material);
+
+/* adds a prop (a body with its geom, or a static geom); the first call reserves capacity */
+sc_status sc_physics_add_prop(sc_physics *physics, const sc_prop_def *def, int capacity,
+                              int *out_id, char *err, size_t err_len);
+
+/* whether a prop is a rigid body, and whether it is awake (moving or touched) */
+int sc_physics_prop_dynamic(const sc_physics *physics, int prop);
+int sc_physics_prop_awake(const sc_physics *physics, int prop);
+
+/* the prop frame in world (its origin, not its centre of mass) */
+void sc_physics_prop_pose(const sc_physics *physics, int prop, sc_vec3 *position,
+                          sc_quat *rotation);
+
+/* velocity of the prop's material point at a world point */
+sc_vec3 sc_physics_prop_point_velocity(const sc_physics *physics, int prop, sc_vec3 point);
+
+/* pushes a dynamic prop at a world point (and wakes it); static props ignore it */
+void sc_physics_prop_add_force_at(sc_physics *physics, int prop, sc_vec3 force, sc_vec3 point);
+
+/* sets a dynamic prop's velocities and wakes it */
+void sc_physics_prop_set_velocity(sc_physics *physics, int prop, sc_vec3 linear, sc_vec3 angular);
 
 /* releases the ODE world and everything in it; NULL is allowed */
 void sc_physics_free(sc_physics *physics);

@@ -15,13 +15,29 @@ typedef struct query_mesh {
     const unsigned *triangles; /* owned by the Embree geometry, 3 indices per triangle */
 } query_mesh;
 
+/* a prop: its shape in its own frame (a scene of its own), instanced in the props scene */
+typedef struct query_prop {
+    RTCScene scene;
+    RTCGeometry instance;
+    query_mesh mesh;
+    sc_vec3 position; /* the instance's frame in world */
+    sc_quat rotation;
+} query_prop;
+
 struct sc_query {
     RTCDevice device;
-    RTCScene scene;
+    RTCScene scene; /* the static environment */
     int committed;
     int triangle_count;
     int mesh_count;
     query_mesh meshes[QUERY_MAX_MESHES];
+    /* props: one instance each in a second top-level scene, re-committed when they move, so the
+       static scene's BVH is never rebuilt */
+    RTCScene props_scene;
+    int prop_capacity;
+    int prop_count;
+    query_prop *props;
+    int props_dirty; /* a prop moved since the last commit of the props scene */
 };
 
 /* the device's last error as text */
@@ -63,6 +79,29 @@ sc_status sc_query_create(sc_query **out, char *err, size_t err_len)
     return SC_OK;
 }
 
+/* a triangle geometry with copies of the arrays, attached to scene; NULL on an Embree error */
+static RTCGeometry new_triangles(RTCDevice device, const double *positions, int vertex_count,
+                                 const int32_t *triangles, int triangle_count, query_mesh *mesh)
+{
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    float *v = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                       3 * sizeof(float), (size_t)vertex_count);
+    unsigned *t = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                          3 * sizeof(unsigned), (size_t)triangle_count);
+    if (!v || !t) {
+        rtcReleaseGeometry(geom);
+        return NULL;
+    }
+    for (int i = 0; i < 3 * vertex_count; i++)
+        v[i] = (float)positions[i];
+    for (int i = 0; i < 3 * triangle_count; i++)
+        t[i] = (unsigned)triangles[i];
+    rtcCommitGeometry(geom);
+    mesh->vertices = v;
+    mesh->triangles = t;
+    return geom;
+}
+
 sc_status sc_query_add_mesh(sc_query *q, const double *positions, int vertex_count,
                             const int32_t *triangles, int triangle_count, char *err, size_t err_len)
 {
@@ -71,33 +110,120 @@ sc_status sc_query_add_mesh(sc_query *q, const double *positions, int vertex_cou
     if (q->mesh_count >= QUERY_MAX_MESHES)
         return sc_fail(SC_ERR_INVALID, err, err_len, "more than %d environment meshes",
                        QUERY_MAX_MESHES);
-    RTCGeometry geom = rtcNewGeometry(q->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    float *v = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                       3 * sizeof(float), (size_t)vertex_count);
-    unsigned *t = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                          3 * sizeof(unsigned), (size_t)triangle_count);
-    if (!v || !t) {
-        rtcReleaseGeometry(geom);
+    query_mesh mesh;
+    RTCGeometry geom =
+        new_triangles(q->device, positions, vertex_count, triangles, triangle_count, &mesh);
+    if (!geom)
         return sc_fail(SC_ERR_ENGINE, err, err_len, "Embree: %s", device_error(q->device));
-    }
-    for (int i = 0; i < 3 * vertex_count; i++)
-        v[i] = (float)positions[i];
-    for (int i = 0; i < 3 * triangle_count; i++)
-        t[i] = (unsigned)triangles[i];
-    rtcCommitGeometry(geom);
     unsigned id = rtcAttachGeometry(q->scene, geom);
     rtcReleaseGeometry(geom);
     if (id != (unsigned)q->mesh_count)
         return sc_fail(SC_ERR_ENGINE, err, err_len, "Embree: unexpected geometry id %u", id);
-    q->meshes[q->mesh_count].vertices = v;
-    q->meshes[q->mesh_count].triangles = t;
+    q->meshes[q->mesh_count] = mesh;
     q->mesh_count++;
     q->triangle_count += triangle_count;
     return SC_OK;
 }
 
+int sc_query_mesh_count(const sc_query *q)
+{
+    return q->mesh_count;
+}
+
+int sc_query_prop_count(const sc_query *q)
+{
+    return q->prop_count;
+}
+
+/* writes the instance transform of a prop (3x4, column major) */
+static void set_instance_transform(query_prop *prop)
+{
+    sc_vec3 x = quat_rotate(prop->rotation, v3(1, 0, 0));
+    sc_vec3 y = quat_rotate(prop->rotation, v3(0, 1, 0));
+    sc_vec3 z = quat_rotate(prop->rotation, v3(0, 0, 1));
+    float m[12] = {(float)x.x,
+                   (float)x.y,
+                   (float)x.z,
+                   (float)y.x,
+                   (float)y.y,
+                   (float)y.z,
+                   (float)z.x,
+                   (float)z.y,
+                   (float)z.z,
+                   (float)prop->position.x,
+                   (float)prop->position.y,
+                   (float)prop->position.z};
+    rtcSetGeometryTransform(prop->instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, m);
+    rtcCommitGeometry(prop->instance);
+}
+
+sc_status sc_query_add_prop(sc_query *q, const double *positions, int vertex_count,
+                            const int32_t *triangles, int triangle_count, sc_vec3 position,
+                            sc_quat rotation, int capacity, int *out_id, char *err, size_t err_len)
+{
+    if (q->committed)
+        return sc_fail(SC_ERR_STATE, err, err_len, "prop added after commit");
+    if (!q->props) {
+        q->props = calloc((size_t)capacity, sizeof *q->props);
+        if (!q->props)
+            return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory adding a prop");
+        q->prop_capacity = capacity;
+        q->props_scene = rtcNewScene(q->device);
+        /* rebuilt whenever a prop moves: a fast build over few instances */
+        rtcSetSceneBuildQuality(q->props_scene, RTC_BUILD_QUALITY_LOW);
+        rtcSetSceneFlags(q->props_scene, RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_ROBUST);
+    }
+    if (q->prop_count >= q->prop_capacity)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "more than %d props", q->prop_capacity);
+    query_prop *prop = &q->props[q->prop_count];
+    prop->scene = rtcNewScene(q->device);
+    rtcSetSceneBuildQuality(prop->scene, RTC_BUILD_QUALITY_HIGH);
+    RTCGeometry geom =
+        new_triangles(q->device, positions, vertex_count, triangles, triangle_count, &prop->mesh);
+    if (!geom) {
+        rtcReleaseScene(prop->scene);
+        return sc_fail(SC_ERR_ENGINE, err, err_len, "Embree: %s", device_error(q->device));
+    }
+    rtcAttachGeometry(prop->scene, geom);
+    rtcReleaseGeometry(geom);
+    rtcCommitScene(prop->scene);
+    prop->instance = rtcNewGeometry(q->device, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(prop->instance, prop->scene);
+    prop->position = position;
+    prop->rotation = rotation;
+    set_instance_transform(prop);
+    unsigned id = rtcAttachGeometry(q->props_scene, prop->instance);
+    rtcReleaseGeometry(prop->instance);
+    if (id != (unsigned)q->prop_count)
+        return sc_fail(SC_ERR_ENGINE, err, err_len, "Embree: unexpected instance id %u", id);
+    *out_id = q->prop_count++;
+    q->triangle_count += triangle_count;
+    return SC_OK;
+}
+
+void sc_query_set_prop_pose(sc_query *q, int prop, sc_vec3 position, sc_quat rotation)
+{
+    query_prop *p = &q->props[prop];
+    if (v3_dist(p->position, position) == 0 && p->rotation.w == rotation.w &&
+        p->rotation.x == rotation.x && p->rotation.y == rotation.y && p->rotation.z == rotation.z)
+        return;
+    p->position = position;
+    p->rotation = rotation;
+    set_instance_transform(p);
+    q->props_dirty = 1;
+}
+
+void sc_query_update(sc_query *q)
+{
+    if (q->props_scene && q->props_dirty)
+        rtcCommitScene(q->props_scene);
+    q->props_dirty = 0;
+}
+
 sc_status sc_query_commit(sc_query *q, char *err, size_t err_len)
 {
+    if (q->props_scene)
+        rtcCommitScene(q->props_scene);
     rtcCommitScene(q->scene);
     if (rtcGetDeviceError(q->device) != RTC_ERROR_NONE)
         return sc_fail(SC_ERR_ENGINE, err, err_len, "Embree: scene build failed");
@@ -114,6 +240,11 @@ void sc_query_free(sc_query *q)
 {
     if (!q)
         return;
+    for (int i = 0; i < q->prop_count; i++)
+        rtcReleaseScene(q->props[i].scene);
+    if (q->props_scene)
+        rtcReleaseScene(q->props_scene);
+    free(q->props);
     rtcReleaseScene(q->scene);
     rtcReleaseDevice(q->device);
     free(q);
@@ -125,11 +256,10 @@ static sc_vec3 vertex(const query_mesh *m, unsigned index)
     return v3(p[0], p[1], p[2]);
 }
 
-int sc_query_raycast(const sc_query *q, sc_vec3 origin, sc_vec3 dir, double max_t, double *out_t,
-                     sc_vec3 *out_normal)
+/* the first hit of a ray in scene closer than *best; updates *best and the world normal */
+static int cast(const sc_query *q, RTCScene scene, sc_vec3 origin, sc_vec3 dir, double *best,
+                sc_vec3 *normal, sc_query_hit *hit)
 {
-    if (!q->committed || !(max_t > 0))
-        return 0;
     struct RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     struct RTCRayHit rh;
@@ -140,24 +270,60 @@ int sc_query_raycast(const sc_query *q, sc_vec3 origin, sc_vec3 dir, double max_
     rh.ray.dir_y = (float)dir.y;
     rh.ray.dir_z = (float)dir.z;
     rh.ray.tnear = 0.0f;
-    rh.ray.tfar = (float)max_t;
+    rh.ray.tfar = (float)*best;
     rh.ray.time = 0.0f;
     rh.ray.mask = 0xFFFFFFFFu;
     rh.ray.id = 0;
     rh.ray.flags = 0;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(q->scene, &context, &rh);
+    rtcIntersect1(scene, &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
         return 0;
-    sc_vec3 n = v3_norm(v3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+    sc_vec3 n = v3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+    if (rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {
+        /* an instance reports its normal in the prop's frame */
+        n = quat_rotate(q->props[rh.hit.instID[0]].rotation, n);
+        hit->prop = (int)rh.hit.instID[0];
+        hit->mesh = -1;
+    } else {
+        hit->prop = -1;
+        hit->mesh = (int)rh.hit.geomID;
+    }
+    n = v3_norm(n);
     if (v3_dot(n, dir) > 0)
         n = v3_scale(n, -1);
+    *best = rh.ray.tfar;
+    *normal = n;
+    return 1;
+}
+
+int sc_query_raycast_hit(const sc_query *q, sc_vec3 origin, sc_vec3 dir, double max_t,
+                         double *out_t, sc_vec3 *out_normal, sc_query_hit *out_hit)
+{
+    if (!q->committed || !(max_t > 0))
+        return 0;
+    double best = max_t;
+    sc_vec3 n = v3(0, 0, 1);
+    sc_query_hit hit = {-1, -1};
+    int found = cast(q, q->scene, origin, dir, &best, &n, &hit);
+    if (q->prop_count > 0)
+        found |= cast(q, q->props_scene, origin, dir, &best, &n, &hit);
+    if (!found)
+        return 0;
     if (out_t)
-        *out_t = rh.ray.tfar;
+        *out_t = best;
     if (out_normal)
         *out_normal = n;
+    if (out_hit)
+        *out_hit = hit;
     return 1;
+}
+
+int sc_query_raycast(const sc_query *q, sc_vec3 origin, sc_vec3 dir, double max_t, double *out_t,
+                     sc_vec3 *out_normal)
+{
+    return sc_query_raycast_hit(q, origin, dir, max_t, out_t, out_normal, NULL);
 }
 
 /* closest point to p on triangle abc (regions of the triangle's Voronoi diagram) */
@@ -194,50 +360,88 @@ typedef struct nearest_result {
     double distance;
     sc_vec3 point;
     sc_vec3 normal;
+    sc_query_hit hit;
     int found;
 } nearest_result;
 
-/* Embree calls this for each triangle whose bounds meet the shrinking query sphere */
+/* Embree calls this for each triangle whose bounds meet the shrinking query sphere; inside a
+   prop's instance the query arrives in the prop's frame (its transform is rigid) */
 static bool nearest_callback(struct RTCPointQueryFunctionArguments *args)
 {
     nearest_result *r = args->userPtr;
-    const query_mesh *m = &r->query->meshes[args->geomID];
+    const query_prop *prop = NULL;
+    const query_mesh *m;
+    if (args->context->instStackSize > 0) {
+        prop = &r->query->props[args->context->instID[0]];
+        m = &prop->mesh;
+    } else {
+        m = &r->query->meshes[args->geomID];
+    }
     const unsigned *tri = m->triangles + 3 * args->primID;
     sc_vec3 a = vertex(m, tri[0]), b = vertex(m, tri[1]), c = vertex(m, tri[2]);
-    sc_vec3 q = closest_on_triangle(r->p, a, b, c);
-    double d = v3_dist(q, r->p);
+    sc_vec3 p = r->p;
+    if (prop)
+        p = quat_rotate(quat_conj(prop->rotation), v3_sub(r->p, prop->position));
+    sc_vec3 q = closest_on_triangle(p, a, b, c);
+    double d = v3_dist(q, p);
     if (d >= r->distance)
         return false;
+    sc_vec3 n = v3_norm(v3_cross(v3_sub(b, a), v3_sub(c, a)));
+    if (v3_dot(n, v3_sub(p, q)) < 0)
+        n = v3_scale(n, -1);
+    if (prop) {
+        q = v3_add(prop->position, quat_rotate(prop->rotation, q));
+        n = quat_rotate(prop->rotation, n);
+        r->hit.prop = (int)args->context->instID[0];
+        r->hit.mesh = -1;
+    } else {
+        r->hit.prop = -1;
+        r->hit.mesh = (int)args->geomID;
+    }
     r->distance = d;
     r->point = q;
-    r->normal = v3_norm(v3_cross(v3_sub(b, a), v3_sub(c, a)));
-    if (v3_dot(r->normal, v3_sub(r->p, q)) < 0)
-        r->normal = v3_scale(r->normal, -1);
+    r->normal = n;
     r->found = 1;
     args->query->radius = (float)d;
     return true;
 }
 
-int sc_query_nearest(const sc_query *q, sc_vec3 p, double max_distance, sc_vec3 *out_point,
-                     sc_vec3 *out_normal)
+/* the nearest point of scene to r->p within r->distance */
+static void nearest_in(RTCScene scene, nearest_result *r)
+{
+    struct RTCPointQuery pq;
+    pq.x = (float)r->p.x;
+    pq.y = (float)r->p.y;
+    pq.z = (float)r->p.z;
+    pq.time = 0.0f;
+    pq.radius = (float)r->distance;
+    struct RTCPointQueryContext context;
+    rtcInitPointQueryContext(&context);
+    rtcPointQuery(scene, &pq, &context, nearest_callback, r);
+}
+
+int sc_query_nearest_hit(const sc_query *q, sc_vec3 p, double max_distance, sc_vec3 *out_point,
+                         sc_vec3 *out_normal, sc_query_hit *out_hit)
 {
     if (!q->committed || !(max_distance > 0))
         return 0;
-    struct RTCPointQuery pq;
-    pq.x = (float)p.x;
-    pq.y = (float)p.y;
-    pq.z = (float)p.z;
-    pq.time = 0.0f;
-    pq.radius = (float)max_distance;
-    struct RTCPointQueryContext context;
-    rtcInitPointQueryContext(&context);
-    nearest_result r = {q, p, max_distance, {0, 0, 0}, {0, 0, 1}, 0};
-    rtcPointQuery(q->scene, &pq, &context, nearest_callback, &r);
+    nearest_result r = {q, p, max_distance, {0, 0, 0}, {0, 0, 1}, {-1, -1}, 0};
+    nearest_in(q->scene, &r);
+    if (q->prop_count > 0)
+        nearest_in(q->props_scene, &r);
     if (!r.found)
         return 0;
     if (out_point)
         *out_point = r.point;
     if (out_normal)
         *out_normal = r.normal;
+    if (out_hit)
+        *out_hit = r.hit;
     return 1;
+}
+
+int sc_query_nearest(const sc_query *q, sc_vec3 p, double max_distance, sc_vec3 *out_point,
+                     sc_vec3 *out_normal)
+{
+    return sc_query_nearest_hit(q, p, max_distance, out_point, out_normal, NULL);
 }

@@ -1,10 +1,17 @@
-/* Private adapter over Embree 3: ray casts and nearest-point queries on the static environment. */
+/* Private adapter over Embree 3: ray casts and nearest-point queries on the static environment
+ * and on the props (instances whose transforms follow the rigid bodies). */
 #ifndef SCUTTLE_QUERY_H
 #define SCUTTLE_QUERY_H
 
 #include "scuttle/base.h"
 
 typedef struct sc_query sc_query;
+
+/* what a query hit: a static mesh (in the order added) or a prop; the other is -1 */
+typedef struct sc_query_hit {
+    int mesh;
+    int prop;
+} sc_query_hit;
 
 /* creates an empty query scene with its own Embree device */
 sc_status sc_query_create(sc_query **out, char *err, size_t err_len);
@@ -24,6 +31,30 @@ int sc_query_raycast(const sc_query *query, sc_vec3 origin, sc_vec3 dir, double 
 /* nearest surface point to p within max_distance and the triangle's normal facing p */
 int sc_query_nearest(const sc_query *query, sc_vec3 p, double max_distance, sc_vec3 *out_point,
                      sc_vec3 *out_normal);
+
+/* adds a prop's shape in its own frame and instances it at position, rotation; the first call
+ * reserves room for capacity props */
+sc_status sc_query_add_prop(sc_query *query, const double *positions, int vertex_count,
+                            const int32_t *triangles, int triangle_count, sc_vec3 position,
+                            sc_quat rotation, int capacity, int *out_id, char *err, size_t err_len);
+
+/* moves a prop's instance; the change is seen after sc_query_update */
+void sc_query_set_prop_pose(sc_query *query, int prop, sc_vec3 position, sc_quat rotation);
+
+/* re-commits the props scene when a prop moved (the static scene is never rebuilt) */
+void sc_query_update(sc_query *query);
+
+/* sc_query_raycast that also tells which mesh or prop was hit */
+int sc_query_raycast_hit(const sc_query *query, sc_vec3 origin, sc_vec3 dir, double max_t,
+                         double *out_t, sc_vec3 *out_normal, sc_query_hit *out_hit);
+
+/* sc_query_nearest that also tells which mesh or prop was found */
+int sc_query_nearest_hit(const sc_query *query, sc_vec3 p, double max_distance, sc_vec3 *out_point,
+                         sc_vec3 *out_normal, sc_query_hit *out_hit);
+
+/* number of static meshes and of props added so far */
+int sc_query_mesh_count(const sc_query *query);
+int sc_query_prop_count(const sc_query *query);
 
 /* number of triangles added so far */
 int sc_query_triangle_count(const sc_query *query);

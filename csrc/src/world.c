@@ -5,7 +5,12 @@
 
 #include "creature.h"
 #include "error.h"
+#include "scuttle/material.h"
+#include "scuttle/props.h"
+#include "shape.h"
 #include "vecmath.h"
+
+#define WORLD_MAX_MESHES 1024
 
 struct sc_world {
     sc_world_def def;
@@ -15,6 +20,18 @@ struct sc_world {
     double frame_dt; /* the last step's dt */
     int creature_count;
     sc_creature *creatures; /* def.max_creatures slots, reserved at creation */
+    /* materials and what has which */
+    int material_count;
+    sc_material_def materials[SC_MAX_MATERIALS];
+    int mesh_count;
+    int mesh_material[WORLD_MAX_MESHES];
+    int prop_count;
+    int *prop_material; /* def.max_props slots, reserved with the first prop */
+    int dynamic_props;  /* props that physics moves */
+    int surfaces_used;  /* a material or a prop was added: feet look up what they strike */
+    /* dusty strikes of the last step; room for every leg in every substep, reserved when a
+       creature is added */
+    sc_strike_sink strikes;
 };
 
 sc_world_def sc_default_world_def(void)
@@ -23,6 +40,33 @@ sc_world_def sc_default_world_def(void)
     def.gravity = v3(0, 0, -9.81);
     def.substeps = 4;
     def.max_creatures = 256;
+    def.max_props = 1024;
+    return def;
+}
+
+sc_prop_def sc_default_prop_def(void)
+{
+    sc_prop_def def;
+    memset(&def, 0, sizeof def);
+    def.shape = SC_SHAPE_BOX;
+    def.size = v3(0.1, 0.1, 0.1);
+    def.dynamic = 0;
+    def.mass = 1;
+    def.rotation = quat(1, 0, 0, 0);
+    def.material = 0;
+    return def;
+}
+
+sc_material_def sc_default_material_def(void)
+{
+    sc_material_def def;
+    memset(&def, 0, sizeof def);
+    strcpy(def.name, "default");
+    def.friction = 0.8;
+    def.restitution = 0;
+    def.adhesion = 1000;
+    def.slip_angle_deg = 180;
+    def.dust = 0;
     return def;
 }
 
@@ -39,7 +83,14 @@ sc_creature_def sc_default_creature_def(void)
 
 static sc_creature_env env_of(const sc_world *w)
 {
-    sc_creature_env env = {w->physics, w->query, w->def.gravity, w->frame_dt};
+    sc_creature_env env = {w->physics, w->query, w->def.gravity, w->frame_dt, {0}, NULL};
+    if (w->surfaces_used) {
+        env.surfaces.materials = w->materials;
+        env.surfaces.mesh_material = w->mesh_material;
+        env.surfaces.prop_material = w->prop_material;
+        env.surfaces.any = 1;
+    }
+    env.strikes = (sc_strike_sink *)&w->strikes;
     return env;
 }
 
@@ -53,10 +104,14 @@ sc_status sc_world_create(const sc_world_def *def, sc_world **out, char *err, si
         return sc_fail(SC_ERR_INVALID, err, err_len, "world: max_creatures must be 1..65536");
     if (!v3_finite(d.gravity))
         return sc_fail(SC_ERR_INVALID, err, err_len, "world: gravity must be finite");
+    if (d.max_props < 0 || d.max_props > 1000000)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "world: max_props must be 0..1000000");
     sc_world *w = calloc(1, sizeof *w);
     if (!w)
         return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory creating the world");
     w->def = d;
+    w->material_count = 1;
+    w->materials[0] = sc_default_material_def();
     w->creatures = calloc((size_t)d.max_creatures, sizeof(sc_creature));
     sc_status st = w->creatures
                        ? SC_OK
@@ -81,6 +136,8 @@ void sc_world_free(sc_world *w)
     for (int i = 0; i < w->creature_count; i++)
         sc_creature_release(&w->creatures[i]);
     free(w->creatures);
+    free(w->prop_material);
+    free(w->strikes.items);
     sc_physics_free(w->physics);
     sc_query_free(w->query);
     free(w);
@@ -104,12 +161,18 @@ sc_status sc_world_add_mesh(sc_world *w, const double *positions, int vertex_cou
             return sc_fail(SC_ERR_INVALID, err, err_len,
                            "world: triangle %d refers to vertex %d of %d", i / 3, triangles[i],
                            vertex_count);
+    if (w->mesh_count >= WORLD_MAX_MESHES)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "world: more than %d meshes",
+                       WORLD_MAX_MESHES);
     sc_status st = sc_query_add_mesh(w->query, positions, vertex_count, triangles, triangle_count,
                                      err, err_len);
     if (st != SC_OK)
         return st;
-    return sc_physics_add_static_mesh(w->physics, positions, vertex_count, triangles,
-                                      triangle_count, err, err_len);
+    st = sc_physics_add_static_mesh(w->physics, positions, vertex_count, triangles, triangle_count,
+                                    err, err_len);
+    if (st == SC_OK)
+        w->mesh_material[w->mesh_count++] = 0;
+    return st;
 }
 
 sc_status sc_world_commit(sc_world *w, char *err, size_t err_len)
@@ -135,11 +198,21 @@ sc_status sc_world_add_creature(sc_world *w, const sc_model *model, const sc_cre
         return sc_fail(SC_ERR_INVALID, err, err_len, "world: full (%d creatures)",
                        w->def.max_creatures);
     sc_creature_def d = def ? *def : sc_default_creature_def();
+    /* room for a strike of every leg in every substep */
+    int room = (w->creature_count + 1) * SC_MAX_LEGS * w->def.substeps;
+    if (room > w->strikes.capacity) {
+        sc_strike *grown = realloc(w->strikes.items, sizeof *grown * (size_t)room);
+        if (!grown)
+            return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory adding a creature");
+        w->strikes.items = grown;
+        w->strikes.capacity = room;
+    }
     sc_creature_env env = env_of(w);
     sc_status st =
         sc_creature_init(&w->creatures[w->creature_count], model, &d, &env, err, err_len);
     if (st != SC_OK)
         return st;
+    w->creatures[w->creature_count].id = w->creature_count;
     sc_creature_solve_pose(&w->creatures[w->creature_count], &env);
     if (out_id)
         *out_id = w->creature_count;
@@ -170,6 +243,37 @@ sc_status sc_world_set_steering(sc_world *w, int id, const sc_steering *steering
     return SC_OK;
 }
 
+/* moves the props' Embree instances to where ODE has put the awake bodies */
+static void sync_props(sc_world *w)
+{
+    for (int i = 0; i < w->prop_count; i++) {
+        if (!sc_physics_prop_awake(w->physics, i))
+            continue;
+        sc_vec3 p;
+        sc_quat q;
+        sc_physics_prop_pose(w->physics, i, &p, &q);
+        sc_query_set_prop_pose(w->query, i, p, q);
+    }
+    sc_query_update(w->query);
+}
+
+/* creatures near each other collide hull against hull, whatever their whiskers feel */
+static void gate_hulls(sc_world *w)
+{
+    for (int i = 0; i < w->creature_count; i++) {
+        const sc_creature *a = &w->creatures[i];
+        sc_vec3 pa = sc_physics_position(w->physics, a->body);
+        for (int j = i + 1; j < w->creature_count; j++) {
+            const sc_creature *b = &w->creatures[j];
+            sc_vec3 pb = sc_physics_position(w->physics, b->body);
+            if (v3_dist(pa, pb) < 1.5 * (a->hull_radius + b->hull_radius)) {
+                sc_physics_set_colliding(w->physics, a->body, 1);
+                sc_physics_set_colliding(w->physics, b->body, 1);
+            }
+        }
+    }
+}
+
 sc_status sc_world_step(sc_world *w, double dt, char *err, size_t err_len)
 {
     if (!(dt > 0) || !isfinite(dt))
@@ -177,12 +281,17 @@ sc_status sc_world_step(sc_world *w, double dt, char *err, size_t err_len)
     if (!w->committed)
         return sc_fail(SC_ERR_STATE, err, err_len, "world: commit before stepping");
     w->frame_dt = dt;
+    w->strikes.count = 0;
     sc_creature_env env = env_of(w);
     double h = dt / w->def.substeps;
     for (int s = 0; s < w->def.substeps; s++) {
         for (int i = 0; i < w->creature_count; i++)
             sc_creature_pre_step(&w->creatures[i], &env, h);
+        if (w->creature_count > 1)
+            gate_hulls(w);
         sc_physics_step(w->physics, h);
+        if (w->dynamic_props)
+            sync_props(w);
         for (int i = 0; i < w->creature_count; i++)
             sc_creature_post_step(&w->creatures[i], &env, h);
     }
@@ -266,4 +375,228 @@ int sc_world_raycast(const sc_world *w, sc_vec3 origin, sc_vec3 dir, double max_
                      sc_vec3 *out_normal)
 {
     return sc_query_raycast(w->query, origin, v3_norm(dir), max_t, out_t, out_normal);
+}
+
+sc_status sc_world_add_prop(sc_world *w, const sc_prop_def *def, int *out_id, char *err,
+                            size_t err_len)
+{
+    if (w->committed)
+        return sc_fail(SC_ERR_STATE, err, err_len, "world: props must be added before commit");
+    if (!def)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "prop: no definition");
+    if (w->prop_count >= w->def.max_props)
+        return sc_fail(SC_ERR_INVALID, err, err_len,
+                       "prop %d: the world holds %d props (max_props)", w->prop_count,
+                       w->def.max_props);
+    const sc_prop_def *d = def;
+    int id = w->prop_count;
+    if (d->shape < SC_SHAPE_BOX || d->shape > SC_SHAPE_MESH)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "prop %d: unknown shape %d", id,
+                       (int)d->shape);
+    if (!v3_finite(d->position) || !isfinite(d->rotation.w) || !isfinite(d->rotation.x) ||
+        !isfinite(d->rotation.y) || !isfinite(d->rotation.z))
+        return sc_fail(SC_ERR_INVALID, err, err_len,
+                       "prop %d: position and rotation must be finite", id);
+    double qn = sqrt(d->rotation.w * d->rotation.w + d->rotation.x * d->rotation.x +
+                     d->rotation.y * d->rotation.y + d->rotation.z * d->rotation.z);
+    if (qn < 1e-9)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "prop %d: rotation is a zero quaternion", id);
+    if (d->dynamic && !(d->mass > 0 && isfinite(d->mass)))
+        return sc_fail(SC_ERR_INVALID, err, err_len, "prop %d: a dynamic prop needs mass > 0", id);
+    if (d->material < 0 || d->material >= w->material_count)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "prop %d: no material %d", id, d->material);
+    if (d->shape == SC_SHAPE_MESH && d->dynamic)
+        return sc_fail(SC_ERR_INVALID, err, err_len,
+                       "prop %d: a mesh prop must be static (use a convex hull for a body)", id);
+    int needs_mesh = d->shape == SC_SHAPE_CONVEX || d->shape == SC_SHAPE_MESH;
+    if (needs_mesh) {
+        if (!d->positions || !d->triangles ||
+            d->vertex_count < (d->shape == SC_SHAPE_CONVEX ? 4 : 3) ||
+            d->triangle_count < (d->shape == SC_SHAPE_CONVEX ? 4 : 1))
+            return sc_fail(SC_ERR_INVALID, err, err_len,
+                           "prop %d: a convex or mesh prop needs vertices and triangles", id);
+        for (int i = 0; i < 3 * d->vertex_count; i++)
+            if (!isfinite(d->positions[i]))
+                return sc_fail(SC_ERR_INVALID, err, err_len, "prop %d: vertex %d is not finite", id,
+                               i / 3);
+        for (int i = 0; i < 3 * d->triangle_count; i++)
+            if (d->triangles[i] < 0 || d->triangles[i] >= d->vertex_count)
+                return sc_fail(SC_ERR_INVALID, err, err_len,
+                               "prop %d: triangle %d refers to vertex %d of %d", id, i / 3,
+                               d->triangles[i], d->vertex_count);
+    } else {
+        int needs_z = d->shape == SC_SHAPE_BOX || d->shape == SC_SHAPE_CYLINDER ||
+                      d->shape == SC_SHAPE_CAPSULE;
+        int ok = d->size.x > 0 && isfinite(d->size.x) && isfinite(d->size.z) &&
+                 isfinite(d->size.y) && (!needs_z || d->size.z > 0) &&
+                 (d->shape != SC_SHAPE_BOX || d->size.y > 0);
+        if (d->shape == SC_SHAPE_CAPSULE)
+            ok = ok || (d->size.x > 0 && d->size.z == 0);
+        if (!ok)
+            return sc_fail(SC_ERR_INVALID, err, err_len, "prop %d: size must be > 0", id);
+    }
+    if (!w->prop_material) {
+        w->prop_material = calloc((size_t)w->def.max_props, sizeof(int));
+        if (!w->prop_material)
+            return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory adding a prop");
+    }
+    sc_prop_def nd = *d;
+    nd.rotation = quat_normalize(d->rotation);
+    /* the shape's triangles for Embree, in the prop's frame */
+    sc_shape shape;
+    sc_status st = sc_shape_triangles(&nd, &shape, err, err_len);
+    if (st != SC_OK)
+        return st;
+    int qid = -1, pid = -1;
+    st = sc_query_add_prop(w->query, shape.positions, shape.vertex_count, shape.triangles,
+                           shape.triangle_count, nd.position, nd.rotation, w->def.max_props, &qid,
+                           err, err_len);
+    sc_shape_free(&shape);
+    if (st == SC_OK)
+        st = sc_physics_add_prop(w->physics, &nd, w->def.max_props, &pid, err, err_len);
+    if (st != SC_OK)
+        return st;
+    if (qid != id || pid != id)
+        return sc_fail(SC_ERR_ENGINE, err, err_len, "prop %d: engines disagree on its index", id);
+    w->prop_material[id] = d->material;
+    w->dynamic_props += d->dynamic != 0;
+    w->surfaces_used = 1;
+    w->prop_count++;
+    if (out_id)
+        *out_id = id;
+    return SC_OK;
+}
+
+int sc_world_prop_count(const sc_world *w)
+{
+    return w->prop_count;
+}
+
+sc_status sc_world_read_prop(const sc_world *w, int id, double position[3], double rotation[4])
+{
+    if (id < 0 || id >= w->prop_count)
+        return SC_ERR_INVALID;
+    sc_vec3 p;
+    sc_quat q;
+    sc_physics_prop_pose(w->physics, id, &p, &q);
+    position[0] = p.x, position[1] = p.y, position[2] = p.z;
+    rotation[0] = q.w, rotation[1] = q.x, rotation[2] = q.y, rotation[3] = q.z;
+    return SC_OK;
+}
+
+/* ASCII case-insensitive equality */
+static int same_name(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++) {
+        int ca = (unsigned char)*a, cb = (unsigned char)*b;
+        if (ca >= 'A' && ca <= 'Z')
+            ca += 'a' - 'A';
+        if (cb >= 'A' && cb <= 'Z')
+            cb += 'a' - 'A';
+        if (ca != cb)
+            return 0;
+    }
+    return *a == *b;
+}
+
+sc_status sc_world_add_material(sc_world *w, const sc_material_def *def, int *out_id, char *err,
+                                size_t err_len)
+{
+    if (!def)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "material: no definition");
+    size_t len = strnlen(def->name, sizeof def->name);
+    if (len == 0 || len > SC_MATERIAL_NAME_MAX)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "material: name must be 1..%d bytes",
+                       SC_MATERIAL_NAME_MAX);
+    const char *name = def->name;
+    if (w->material_count >= SC_MAX_MATERIALS)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "material %.*s: more than %d materials",
+                       (int)len, name, SC_MAX_MATERIALS);
+    if (sc_world_find_material(w, name) >= 0)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "material %.*s: already defined", (int)len,
+                       name);
+    struct {
+        const char *key;
+        double value, lo, hi;
+    } checks[] = {
+        {"friction", def->friction, 0, 1e3}, {"restitution", def->restitution, 0, 1},
+        {"adhesion", def->adhesion, 0, 1e9}, {"slip_angle", def->slip_angle_deg, 0, 180},
+        {"dust", def->dust, 0, 1e9},
+    };
+    for (size_t k = 0; k < sizeof checks / sizeof checks[0]; k++)
+        if (!(checks[k].value >= checks[k].lo && checks[k].value <= checks[k].hi))
+            return sc_fail(SC_ERR_INVALID, err, err_len, "material %.*s: %s must be %g..%g, not %g",
+                           (int)len, name, checks[k].key, checks[k].lo, checks[k].hi,
+                           checks[k].value);
+    int id = w->material_count++;
+    w->materials[id] = *def;
+    w->materials[id].name[SC_MATERIAL_NAME_MAX] = 0;
+    sc_physics_set_material(w->physics, id, def->friction, def->restitution);
+    w->surfaces_used = 1;
+    if (out_id)
+        *out_id = id;
+    return SC_OK;
+}
+
+int sc_world_find_material(const sc_world *w, const char *name)
+{
+    if (!name)
+        return -1;
+    for (int i = 0; i < w->material_count; i++)
+        if (same_name(w->materials[i].name, name))
+            return i;
+    return -1;
+}
+
+int sc_world_material_count(const sc_world *w)
+{
+    return w->material_count;
+}
+
+sc_status sc_world_set_mesh_material(sc_world *w, int mesh, int material, char *err, size_t err_len)
+{
+    if (mesh < 0 || mesh >= w->mesh_count)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "world: no mesh %d (%d meshes)", mesh,
+                       w->mesh_count);
+    if (material < 0 || material >= w->material_count)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "mesh %d: no material %d", mesh, material);
+    w->mesh_material[mesh] = material;
+    sc_physics_set_mesh_material(w->physics, mesh, material);
+    return SC_OK;
+}
+
+int sc_world_mesh_count(const sc_world *w)
+{
+    return w->mesh_count;
+}
+
+int sc_world_strike_count(const sc_world *w)
+{
+    return w->strikes.count;
+}
+
+int sc_world_read_strikes(const sc_world *w, sc_strike *out, int capacity)
+{
+    int n = w->strikes.count < capacity ? w->strikes.count : capacity;
+    if (n > 0 && out)
+        memcpy(out, w->strikes.items, sizeof *out * (size_t)n);
+    return n > 0 ? n : 0;
+}
+
+sc_status sc_world_set_prop_velocity(sc_world *w, int id, sc_vec3 linear, sc_vec3 angular,
+                                     char *err, size_t err_len)
+{
+    if (id < 0 || id >= w->prop_count)
+        return sc_fail(SC_ERR_INVALID, err, err_len, "world: no prop %d", id);
+    if (!sc_physics_prop_dynamic(w->physics, id))
+        return sc_fail(SC_ERR_INVALID, err, err_len, "prop %d: static props do not move", id);
+    if (!v3_finite(linear) || !v3_finite(angular))
+        return sc_fail(SC_ERR_INVALID, err, err_len, "prop %d: velocity must be finite", id);
+    sc_physics_prop_set_velocity(w->physics, id, linear, angular);
+    return SC_OK;
+}
+
+int sc_world_prop_awake(const sc_world *w, int id)
+{
+    return id >= 0 && id < w->prop_count && sc_physics_prop_awake(w->physics, id);
 }

@@ -17,6 +17,7 @@ typedef struct sc_world_def {
     sc_vec3 gravity;   /* m/s^2, default (0, 0, -9.81) */
     int substeps;      /* physics substeps per sc_world_step call, default 4 */
     int max_creatures; /* capacity reserved up front so stepping never allocates, default 256 */
+    int max_props; /* props the world may hold (props.h), reserved with the first, default 1024 */
 } sc_world_def;
 
 /** Returns the default world settings. */
