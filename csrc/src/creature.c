@@ -730,9 +730,28 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         held |= c->legs[i].state == SC_LEG_STANCE && (c->legs[i].flags & SC_FLAG_STRETCHED);
     sc_vec3 wanted = swinging && !held ? push_velocity : v3(0, 0, 0);
     force = v3_madd(force, v3_sub(wanted, along), c->mass / (PUSH_TAU * c->time_scale));
-    /* a creature whose feet let go falls: no leg holds it up or pushes it */
-    if (c->detached)
+    /* a creature whose feet let go falls: no leg holds it up or pushes it; its hull collides
+       with everything, and it never moves past the first surface in its way within a substep
+       (the hull is thin next to a fall's travel per substep) */
+    if (c->detached) {
         force = v3(0, 0, 0);
+        sc_physics_set_colliding(env->physics, c->body, 1);
+        double speed = v3_len(velocity), t;
+        sc_vec3 hit_normal;
+        if (speed * dt > 1e-12) {
+            sc_vec3 dir = v3_scale(velocity, 1.0 / speed);
+            sc_vec3 local = quat_rotate(quat_conj(rotation), dir);
+            sc_vec3 lo = v3_scale(m->hull[0], c->scale), hi = v3_scale(m->hull[7], c->scale);
+            sc_vec3 corner =
+                v3(local.x > 0 ? hi.x : lo.x, local.y > 0 ? hi.y : lo.y, local.z > 0 ? hi.z : lo.z);
+            double extent = fmax(0.0, v3_dot(corner, local));
+            if (sc_query_raycast(env->query, position, dir, speed * dt + extent, &t, &hit_normal)) {
+                double allowed = fmax(0.0, t - extent) / dt;
+                if (allowed < speed)
+                    sc_physics_set_velocity(env->physics, c->body, v3_scale(dir, allowed));
+            }
+        }
+    }
     sc_physics_add_force(env->physics, c->body, force);
 
     /* orientation module torque */

@@ -318,3 +318,76 @@ void test_check_walk(const char *name, walk_metrics m, int legs)
     CHECKF(m.fewest_anchored * 2 >= legs, "%s: only %d feet anchored", name, m.fewest_anchored);
     CHECKF(m.non_finite == 0, "%s: %d frames with non-finite output", name, m.non_finite);
 }
+
+/* material scenes: a pane of one material rising from a floor */
+sc_material_def test_glass(void)
+{
+    sc_material_def m = sc_default_material_def();
+    strcpy(m.name, "glass");
+    m.friction = 0.1;
+    m.adhesion = 0.0001;
+    m.slip_angle_deg = 30;
+    return m;
+}
+
+sc_material_def test_wood(void)
+{
+    sc_material_def m = sc_default_material_def();
+    strcpy(m.name, "wood");
+    m.friction = 0.9;
+    m.adhesion = 0.01;
+    m.slip_angle_deg = 180;
+    return m;
+}
+
+double test_climb_pane(sc_model *model, const sc_material_def *material, double slope_deg,
+                       double *pane_length)
+{
+    char err[512];
+    const double x0 = 0.03, length = 0.2, half = 0.1;
+    double a = slope_deg * 3.14159265358979 / 180;
+    test_mesh floor = {0}, pane = {0};
+    test_mesh_quad(&floor, (double[]){-0.3, -half, 0}, (double[]){x0, -half, 0},
+                   (double[]){x0, half, 0}, (double[]){-0.3, half, 0});
+    double x1 = x0 + length * cos(a), z1 = length * sin(a);
+    test_mesh_quad(&pane, (double[]){x0, -half, 0}, (double[]){x1, -half, z1},
+                   (double[]){x1, half, z1}, (double[]){x0, half, 0});
+    sc_world_def def = sc_default_world_def();
+    sc_world *w = NULL;
+    int mat = -1, id = -1;
+    double best = -1;
+    if (sc_world_create(&def, &w, err, sizeof err) != SC_OK ||
+        sc_world_add_mesh(w, floor.positions, floor.vertex_count, floor.triangles,
+                          floor.triangle_count, err, sizeof err) != SC_OK ||
+        sc_world_add_mesh(w, pane.positions, pane.vertex_count, pane.triangles, pane.triangle_count,
+                          err, sizeof err) != SC_OK ||
+        sc_world_add_material(w, material, &mat, err, sizeof err) != SC_OK ||
+        sc_world_set_mesh_material(w, 1, mat, err, sizeof err) != SC_OK ||
+        sc_world_commit(w, err, sizeof err) != SC_OK)
+        goto done;
+    sc_creature_def cd = sc_default_creature_def();
+    cd.position = (sc_vec3){-0.03, 0, 0};
+    if (sc_world_add_creature(w, model, &cd, &id, err, sizeof err) != SC_OK)
+        goto done;
+    /* the goal: near the top of the pane */
+    sc_vec3 goal = {x0 + 0.8 * length * cos(a), 0, 0.8 * length * sin(a)};
+    sc_steering steer = {SC_STEER_GOAL, {0, 0, 0}, goal, 0, 0.005};
+    sc_world_set_steering(w, id, &steer, err, sizeof err);
+    best = 0;
+    for (int f = 0; f < 600; f++) {
+        if (sc_world_step(w, 1.0 / 60, err, sizeof err) != SC_OK)
+            goto done;
+        sc_body_state b;
+        sc_world_body_state(w, id, &b);
+        best = fmax(best, b.position.z);
+    }
+done:
+    if (best < 0)
+        fprintf(stderr, "%s\n", err);
+    if (pane_length)
+        *pane_length = length;
+    sc_world_free(w);
+    test_mesh_free(&floor);
+    test_mesh_free(&pane);
+    return best;
+}

@@ -75,4 +75,17 @@ walk_metrics test_walk(sc_model *model, int stairs, sc_vec3 goal, double heading
 /** Prints the metrics and checks them: goal reached, slip <= 1 mm, depth <= 2 mm, half anchored. */
 void test_check_walk(const char *name, walk_metrics m, int legs);
 
+#include "scuttle/material.h"
+
+/** Glass of the material tests (as in presets/materials.json): slippery, slip angle 30 deg. */
+sc_material_def test_glass(void);
+
+/** Rough wood of the material tests: grippy, no slip. */
+sc_material_def test_wood(void);
+
+/** Highest body height over the floor reached by model walking up a pane of material tilted
+    slope_deg, starting on the floor before it; 10 s at 60 Hz. */
+double test_climb_pane(sc_model *model, const sc_material_def *material, double slope_deg,
+                       double *pane_length);
+
 #endif
