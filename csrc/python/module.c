@@ -10,7 +10,9 @@
 
 #include "scuttle/attributes.h"
 #include "scuttle/base.h"
+#include "scuttle/material.h"
 #include "scuttle/model.h"
+#include "scuttle/props.h"
 #include "scuttle/skeleton.h"
 #include "scuttle/world.h"
 
@@ -1036,14 +1038,14 @@ typedef struct WorldObject {
 
 static PyObject *world_new(PyTypeObject *type, PyObject *args, PyObject *kwds)
 {
-    static char *kwlist[] = {"gravity", "substeps", "max_creatures", NULL};
+    static char *kwlist[] = {"gravity", "substeps", "max_creatures", "max_props", NULL};
     sc_world_def def = sc_default_world_def();
     PyObject *gravity = NULL;
     WorldObject *self;
     char err[ERR_LEN] = "";
     sc_status status;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "|Oii:World", kwlist, &gravity, &def.substeps,
-                                     &def.max_creatures))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "|Oiii:World", kwlist, &gravity, &def.substeps,
+                                     &def.max_creatures, &def.max_props))
         return NULL;
     if (arg_vec3(gravity, "gravity", &def.gravity) < 0)
         return NULL;
@@ -1324,6 +1326,12 @@ typedef struct run_plan {
     run_output *outputs;
     run_goal *goals;
     int goal_frames_applied; /* rows of the goals set so far */
+    int prop_count;          /* props whose poses are written per frame (0: none asked) */
+    int held_prop_position, held_prop_rotation, held_strikes;
+    Py_buffer prop_position, prop_rotation; /* F*P*3 and F*P*4 */
+    Py_buffer strikes;                      /* N*8: frame, creature, leg, x, y, z, speed, amount */
+    Py_ssize_t strike_capacity;
+    Py_ssize_t strike_count; /* rows written */
     int failed_id;           /* creature whose read failed, or -1 */
     char err[ERR_LEN];
 } run_plan;
@@ -1381,6 +1389,30 @@ static sc_status run_loop(run_plan *plan)
             if (rows[KEY_ROOT_ROTATION])
                 memcpy(rows[KEY_ROOT_ROTATION], c.root_rotation, sizeof c.root_rotation);
         }
+        /* the props' poses of this frame */
+        for (int i = 0; i < plan->prop_count; i++) {
+            double p[3], q[4];
+            sc_world_read_prop(plan->world, i, p, q);
+            if (plan->held_prop_position)
+                memcpy((double *)plan->prop_position.buf + ((size_t)f * plan->prop_count + i) * 3,
+                       p, sizeof p);
+            if (plan->held_prop_rotation)
+                memcpy((double *)plan->prop_rotation.buf + ((size_t)f * plan->prop_count + i) * 4,
+                       q, sizeof q);
+        }
+        /* dusty strikes of this frame, while there is room */
+        if (plan->held_strikes) {
+            int n = sc_world_strike_count(plan->world);
+            for (int k = 0; k < n && plan->strike_count < plan->strike_capacity; k++) {
+                sc_strike strike;
+                double *row = (double *)plan->strikes.buf + (size_t)plan->strike_count * 8;
+                sc_world_read_strikes_at(plan->world, k, &strike);
+                row[0] = f, row[1] = strike.creature, row[2] = strike.leg;
+                row[3] = strike.position[0], row[4] = strike.position[1];
+                row[5] = strike.position[2], row[6] = strike.speed, row[7] = strike.amount;
+                plan->strike_count++;
+            }
+        }
     }
     return status;
 }
@@ -1398,8 +1430,64 @@ static void run_plan_release(run_plan *plan)
         if (plan->goals[g].held)
             PyBuffer_Release(&plan->goals[g].view);
     }
+    if (plan->held_prop_position)
+        PyBuffer_Release(&plan->prop_position);
+    if (plan->held_prop_rotation)
+        PyBuffer_Release(&plan->prop_rotation);
+    if (plan->held_strikes)
+        PyBuffer_Release(&plan->strikes);
     PyMem_Free(plan->outputs);
     PyMem_Free(plan->goals);
+}
+
+/* acquires run()'s props dict ({"position": F*P*3, "rotation": F*P*4}) and strikes buffer */
+static int run_plan_world_outputs(WorldObject *w, PyObject *props, PyObject *strikes,
+                                  run_plan *plan)
+{
+    int count = sc_world_prop_count(w->world);
+    char shape[64];
+    if (props && props != Py_None) {
+        PyObject *position, *rotation;
+        if (!PyDict_Check(props)) {
+            PyErr_SetString(PyExc_TypeError, "props: expected a dict of buffers or None");
+            return -1;
+        }
+        position = PyDict_GetItemString(props, "position");
+        rotation = PyDict_GetItemString(props, "rotation");
+        if (PyDict_Size(props) != (position != NULL) + (rotation != NULL)) {
+            PyErr_SetString(PyExc_ValueError, "props: the only keys are 'position' and 'rotation'");
+            return -1;
+        }
+        plan->prop_count = count;
+        if (position && position != Py_None) {
+            snprintf(shape, sizeof shape, "F*P*3 with F = %d, P = %d", plan->frames, count);
+            if (buffer_get_exact(position, "props['position']", ELEM_F64, 1,
+                                 (Py_ssize_t)plan->frames * count * 3, shape,
+                                 &plan->prop_position) < 0)
+                return -1;
+            plan->held_prop_position = 1;
+        }
+        if (rotation && rotation != Py_None) {
+            snprintf(shape, sizeof shape, "F*P*4 with F = %d, P = %d", plan->frames, count);
+            if (buffer_get_exact(rotation, "props['rotation']", ELEM_F64, 1,
+                                 (Py_ssize_t)plan->frames * count * 4, shape,
+                                 &plan->prop_rotation) < 0)
+                return -1;
+            plan->held_prop_rotation = 1;
+        }
+    }
+    if (strikes && strikes != Py_None) {
+        Py_ssize_t n;
+        if (buffer_get(strikes, "strikes", ELEM_F64, 1, &plan->strikes, &n) < 0)
+            return -1;
+        plan->held_strikes = 1;
+        if (n % 8 != 0) {
+            PyErr_Format(PyExc_ValueError, "strikes: expected N*8 float64 values, got %zd", n);
+            return -1;
+        }
+        plan->strike_capacity = n / 8;
+    }
+    return 0;
 }
 
 /* acquires the buffers of outputs[id] (a dict of any subset of run_keys) into out */
@@ -1547,15 +1635,15 @@ done:
 
 static PyObject *world_run(PyObject *self, PyObject *args, PyObject *kwds)
 {
-    static char *kwlist[] = {"frames", "dt", "outputs", "goals", NULL};
+    static char *kwlist[] = {"frames", "dt", "outputs", "goals", "props", "strikes", NULL};
     WorldObject *w = (WorldObject *)self;
-    PyObject *outputs_obj, *goals_obj = Py_None;
+    PyObject *outputs_obj, *goals_obj = Py_None, *props_obj = Py_None, *strikes_obj = Py_None;
     run_plan plan;
     sc_status status;
     memset(&plan, 0, sizeof plan);
     plan.failed_id = -1;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "idO|O:run", kwlist, &plan.frames, &plan.dt,
-                                     &outputs_obj, &goals_obj))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "idO|OOO:run", kwlist, &plan.frames, &plan.dt,
+                                     &outputs_obj, &goals_obj, &props_obj, &strikes_obj))
         return NULL;
     if (world_check_idle(w) < 0)
         return NULL;
@@ -1564,7 +1652,8 @@ static PyObject *world_run(PyObject *self, PyObject *args, PyObject *kwds)
         return NULL;
     }
     plan.world = w->world;
-    if (run_plan_build(w, outputs_obj, goals_obj, &plan) < 0) {
+    if (run_plan_build(w, outputs_obj, goals_obj, &plan) < 0 ||
+        run_plan_world_outputs(w, props_obj, strikes_obj, &plan) < 0) {
         run_plan_release(&plan);
         return NULL;
     }
@@ -1592,7 +1681,7 @@ static PyObject *world_run(PyObject *self, PyObject *args, PyObject *kwds)
                      sc_status_name(status));
         return raise_status(status, plan.err);
     }
-    Py_RETURN_NONE;
+    return PyLong_FromSsize_t(plan.strike_count);
 }
 
 static PyObject *world_read(PyObject *self, PyObject *args)
@@ -1703,6 +1792,219 @@ static PyObject *world_raycast(PyObject *self, PyObject *args, PyObject *kwds)
     return Py_BuildValue("(dN)", t, vec3_tuple(normal));
 }
 
+static const char *const shape_names[] = {"box", "sphere", "capsule", "cylinder", "convex", "mesh"};
+
+static PyObject *world_add_prop(PyObject *self, PyObject *args, PyObject *kwds)
+{
+    static char *kwlist[] = {"shape", "size",     "positions", "triangles", "dynamic",
+                             "mass",  "position", "rotation",  "material",  NULL};
+    WorldObject *w = (WorldObject *)self;
+    const char *shape = "box";
+    PyObject *size_obj = NULL, *positions_obj = Py_None, *triangles_obj = Py_None;
+    PyObject *position_obj = NULL, *rotation_obj = NULL;
+    Py_buffer positions, triangles;
+    int held_positions = 0, held_triangles = 0, id = -1, k;
+    char err[ERR_LEN] = "";
+    sc_status status;
+    sc_prop_def def = sc_default_prop_def();
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "|sOOOpdOOi:add_prop", kwlist, &shape, &size_obj,
+                                     &positions_obj, &triangles_obj, &def.dynamic, &def.mass,
+                                     &position_obj, &rotation_obj, &def.material))
+        return NULL;
+    if (world_check_idle(w) < 0)
+        return NULL;
+    for (k = 0; k < (int)(sizeof shape_names / sizeof shape_names[0]); k++)
+        if (strcmp(shape, shape_names[k]) == 0)
+            break;
+    if (k == (int)(sizeof shape_names / sizeof shape_names[0])) {
+        PyErr_Format(PyExc_ValueError,
+                     "shape: unknown '%s' (box, sphere, capsule, cylinder, convex or mesh)", shape);
+        return NULL;
+    }
+    def.shape = (sc_prop_shape)k;
+    if ((size_obj && arg_vec3(size_obj, "size", &def.size) < 0) ||
+        (position_obj && arg_vec3(position_obj, "position", &def.position) < 0) ||
+        (rotation_obj && arg_quat(rotation_obj, "rotation", &def.rotation) < 0))
+        return NULL;
+    if (positions_obj != Py_None) {
+        Py_ssize_t n;
+        if (buffer_get(positions_obj, "positions", ELEM_F64, 0, &positions, &n) < 0)
+            goto done;
+        held_positions = 1;
+        if (n % 3 != 0 || n / 3 > INT32_MAX) {
+            PyErr_Format(PyExc_ValueError, "positions: expected V*3 float64 values, got %zd", n);
+            goto done;
+        }
+        def.positions = positions.buf;
+        def.vertex_count = (int)(n / 3);
+    }
+    if (triangles_obj != Py_None) {
+        Py_ssize_t n;
+        if (buffer_get(triangles_obj, "triangles", ELEM_I32, 0, &triangles, &n) < 0)
+            goto done;
+        held_triangles = 1;
+        if (n % 3 != 0 || n / 3 > INT32_MAX) {
+            PyErr_Format(PyExc_ValueError, "triangles: expected T*3 int32 values, got %zd", n);
+            goto done;
+        }
+        def.triangles = triangles.buf;
+        def.triangle_count = (int)(n / 3);
+    }
+    status = sc_world_add_prop(w->world, &def, &id, err, sizeof err);
+    if (status != SC_OK) {
+        raise_status(status, err);
+        id = -1;
+    }
+done:
+    if (held_positions)
+        PyBuffer_Release(&positions);
+    if (held_triangles)
+        PyBuffer_Release(&triangles);
+    if (id < 0)
+        return NULL;
+    return PyLong_FromLong(id);
+}
+
+static PyObject *world_read_prop(PyObject *self, PyObject *args)
+{
+    WorldObject *w = (WorldObject *)self;
+    int id;
+    double p[3], q[4];
+    if (!PyArg_ParseTuple(args, "i:read_prop", &id))
+        return NULL;
+    if (world_check_idle(w) < 0)
+        return NULL;
+    if (sc_world_read_prop(w->world, id, p, q) != SC_OK) {
+        PyErr_Format(PyExc_IndexError, "prop id %d out of range (the world has %d props)", id,
+                     sc_world_prop_count(w->world));
+        return NULL;
+    }
+    return Py_BuildValue("((ddd)(dddd))", p[0], p[1], p[2], q[0], q[1], q[2], q[3]);
+}
+
+static PyObject *world_set_prop_velocity(PyObject *self, PyObject *args, PyObject *kwds)
+{
+    static char *kwlist[] = {"id", "linear", "angular", NULL};
+    WorldObject *w = (WorldObject *)self;
+    PyObject *linear_obj = NULL, *angular_obj = NULL;
+    sc_vec3 linear = {0, 0, 0}, angular = {0, 0, 0};
+    char err[ERR_LEN] = "";
+    int id;
+    sc_status status;
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "i|OO:set_prop_velocity", kwlist, &id, &linear_obj,
+                                     &angular_obj))
+        return NULL;
+    if (world_check_idle(w) < 0 || (linear_obj && arg_vec3(linear_obj, "linear", &linear) < 0) ||
+        (angular_obj && arg_vec3(angular_obj, "angular", &angular) < 0))
+        return NULL;
+    status = sc_world_set_prop_velocity(w->world, id, linear, angular, err, sizeof err);
+    if (status != SC_OK)
+        return raise_status(status, err);
+    Py_RETURN_NONE;
+}
+
+static PyObject *world_add_material(PyObject *self, PyObject *args, PyObject *kwds)
+{
+    static char *kwlist[] = {"name",       "friction", "restitution", "adhesion",
+                             "slip_angle", "dust",     NULL};
+    WorldObject *w = (WorldObject *)self;
+    sc_material_def def = sc_default_material_def();
+    const char *name;
+    Py_ssize_t name_len;
+    char err[ERR_LEN] = "";
+    int id = -1;
+    sc_status status;
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "s#|ddddd:add_material", kwlist, &name, &name_len,
+                                     &def.friction, &def.restitution, &def.adhesion,
+                                     &def.slip_angle_deg, &def.dust))
+        return NULL;
+    if (world_check_idle(w) < 0)
+        return NULL;
+    if (name_len < 1 || name_len > SC_MATERIAL_NAME_MAX) {
+        PyErr_Format(PyExc_ValueError, "name: expected 1..%d bytes, got %zd", SC_MATERIAL_NAME_MAX,
+                     name_len);
+        return NULL;
+    }
+    memcpy(def.name, name, (size_t)name_len);
+    def.name[name_len] = 0;
+    status = sc_world_add_material(w->world, &def, &id, err, sizeof err);
+    if (status != SC_OK)
+        return raise_status(status, err);
+    return PyLong_FromLong(id);
+}
+
+static PyObject *world_find_material(PyObject *self, PyObject *args)
+{
+    WorldObject *w = (WorldObject *)self;
+    const char *name;
+    if (!PyArg_ParseTuple(args, "s:find_material", &name))
+        return NULL;
+    if (world_check_idle(w) < 0)
+        return NULL;
+    return PyLong_FromLong(sc_world_find_material(w->world, name));
+}
+
+static PyObject *world_set_mesh_material(PyObject *self, PyObject *args)
+{
+    WorldObject *w = (WorldObject *)self;
+    int mesh, material;
+    char err[ERR_LEN] = "";
+    sc_status status;
+    if (!PyArg_ParseTuple(args, "ii:set_mesh_material", &mesh, &material))
+        return NULL;
+    if (world_check_idle(w) < 0)
+        return NULL;
+    status = sc_world_set_mesh_material(w->world, mesh, material, err, sizeof err);
+    if (status != SC_OK)
+        return raise_status(status, err);
+    Py_RETURN_NONE;
+}
+
+static PyObject *world_read_strikes(PyObject *self, PyObject *unused)
+{
+    WorldObject *w = (WorldObject *)self;
+    PyObject *list;
+    (void)unused;
+    if (world_check_idle(w) < 0)
+        return NULL;
+    int n = sc_world_strike_count(w->world);
+    list = PyList_New(n);
+    if (!list)
+        return NULL;
+    for (int k = 0; k < n; k++) {
+        sc_strike s;
+        sc_world_read_strikes_at(w->world, k, &s);
+        PyObject *item = Py_BuildValue(
+            "{s:i,s:i,s:i,s:(ddd),s:(ddd),s:d,s:d}", "creature", s.creature, "leg", s.leg,
+            "material", s.material, "position", s.position[0], s.position[1], s.position[2],
+            "normal", s.normal[0], s.normal[1], s.normal[2], "speed", s.speed, "amount", s.amount);
+        if (!item) {
+            Py_DECREF(list);
+            return NULL;
+        }
+        PyList_SetItem(list, k, item);
+    }
+    return list;
+}
+
+static PyObject *world_get_prop_count(PyObject *self, void *closure)
+{
+    (void)closure;
+    return PyLong_FromLong(sc_world_prop_count(((WorldObject *)self)->world));
+}
+
+static PyObject *world_get_mesh_count(PyObject *self, void *closure)
+{
+    (void)closure;
+    return PyLong_FromLong(sc_world_mesh_count(((WorldObject *)self)->world));
+}
+
+static PyObject *world_get_material_count(PyObject *self, void *closure)
+{
+    (void)closure;
+    return PyLong_FromLong(sc_world_material_count(((WorldObject *)self)->world));
+}
+
 static PyObject *world_repr(PyObject *self)
 {
     return PyUnicode_FromFormat("<_scuttle.World with %zd creatures>",
@@ -1749,17 +2051,39 @@ static PyMethodDef world_methods[] = {
     {"raycast", (PyCFunction)(void (*)(void))world_raycast, METH_VARARGS | METH_KEYWORDS,
      "raycast(origin, direction, max_t) -> (t, normal) or None: casts a ray along the "
      "normalised direction and returns the first hit's distance and normal."},
+    {"add_prop", (PyCFunction)(void (*)(void))world_add_prop, METH_VARARGS | METH_KEYWORDS,
+     "add_prop(shape='box', size=(0.1, 0.1, 0.1), positions=None, triangles=None, "
+     "dynamic=False, mass=1.0, position=(0, 0, 0), rotation=(1, 0, 0, 0), material=0) -> int: "
+     "adds a prop before commit."},
+    {"read_prop", world_read_prop, METH_VARARGS,
+     "read_prop(id) -> (position, rotation): the prop frame in world."},
+    {"set_prop_velocity", (PyCFunction)(void (*)(void))world_set_prop_velocity,
+     METH_VARARGS | METH_KEYWORDS,
+     "set_prop_velocity(id, linear=(0, 0, 0), angular=(0, 0, 0)): sets a dynamic prop moving."},
+    {"add_material", (PyCFunction)(void (*)(void))world_add_material, METH_VARARGS | METH_KEYWORDS,
+     "add_material(name, friction=0.8, restitution=0.0, adhesion=1000.0, slip_angle=180.0, "
+     "dust=0.0) -> int: adds a material and returns its id."},
+    {"find_material", world_find_material, METH_VARARGS,
+     "find_material(name) -> int: the id of a material (case-insensitive), or -1."},
+    {"set_mesh_material", world_set_mesh_material, METH_VARARGS,
+     "set_mesh_material(mesh, material): gives the mesh-th static mesh a material."},
+    {"read_strikes", world_read_strikes, METH_NOARGS,
+     "read_strikes() -> list of dicts: the dusty foot strikes of the last step."},
     {NULL, NULL, 0, NULL},
 };
 
 static PyGetSetDef world_getset[] = {
     {"creature_count", world_get_creature_count, NULL, "Number of creatures in the world.", NULL},
+    {"prop_count", world_get_prop_count, NULL, "Number of props in the world.", NULL},
+    {"mesh_count", world_get_mesh_count, NULL, "Number of static meshes in the world.", NULL},
+    {"material_count", world_get_material_count, NULL,
+     "Number of materials, the default one included.", NULL},
     {NULL, NULL, NULL, NULL, NULL},
 };
 
 static PyType_Slot world_slots[] = {
-    {Py_tp_doc, "World(gravity=(0, 0, -9.81), substeps=4, max_creatures=256): a static "
-                "environment and the creatures walking on it."},
+    {Py_tp_doc, "World(gravity=(0, 0, -9.81), substeps=4, max_creatures=256, max_props=1024): "
+                "an environment, its props and the creatures walking on it."},
     {Py_tp_new, world_new},
     {Py_tp_dealloc, world_dealloc},
     {Py_tp_repr, world_repr},

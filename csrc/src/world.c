@@ -600,3 +600,11 @@ int sc_world_prop_awake(const sc_world *w, int id)
 {
     return id >= 0 && id < w->prop_count && sc_physics_prop_awake(w->physics, id);
 }
+
+sc_status sc_world_read_strikes_at(const sc_world *w, int index, sc_strike *out)
+{
+    if (index < 0 || index >= w->strikes.count)
+        return SC_ERR_INVALID;
+    *out = w->strikes.items[index];
+    return SC_OK;
+}

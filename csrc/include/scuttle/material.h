@@ -63,6 +63,9 @@ int sc_world_strike_count(const sc_world *world);
 /** Copies up to capacity strikes of the last step into out; returns how many were copied. */
 int sc_world_read_strikes(const sc_world *world, sc_strike *out, int capacity);
 
+/** Copies strike index (0 .. sc_world_strike_count - 1) of the last step into *out. */
+sc_status sc_world_read_strikes_at(const sc_world *world, int index, sc_strike *out);
+
 #ifdef __cplusplus
 }
 #endif
