@@ -18,9 +18,10 @@ import bpy
 import numpy as np
 
 from ..io import extension, presets, rig, steering, takes
+from ..io import materials as materials_mod
 from ..io.report import build_report, write_report
 from . import armature as arm
-from . import compat, creature as creature_mod, keyframes, scene as scene_mod
+from . import compat, creature as creature_mod, keyframes, props as props_mod, scene as scene_mod
 from .properties import attributes_to_settings
 
 ProgressFn = Callable[[int, int], None]
@@ -74,6 +75,7 @@ class Prepared:
     goals: np.ndarray | None
     follower: steering.PathFollower | None
     meta: dict = field(default_factory=dict)
+    props: list = field(default_factory=list)  # props_mod.Prop, in the core's prop order
 
     @property
     def steps(self) -> int:
@@ -88,6 +90,7 @@ class Simulation:
     frames: np.ndarray
     outputs: dict
     seconds: float
+    props: dict = field(default_factory=dict)  # "position" (F, P, 3), "rotation" (F, P, 4)
 
 
 def _is_static(obj: bpy.types.Object) -> bool:
@@ -249,18 +252,49 @@ def prepare(context: bpy.types.Context, armature: bpy.types.Object,
     collection = options.environment if not options.use_environment_setting else (
         options.environment or settings.environment)
     exclude = {o for o in (goal_object, curve) if o is not None}
+    candidates, _ = scene_mod.environment_objects(context, armature, collection, exclude)
+    prop_objects = [o for o in candidates if props_mod.is_prop(o)]
     try:
-        env = scene_mod.read_environment(context, armature, collection, exclude)
+        env = scene_mod.read_environment(context, armature, collection,
+                                         exclude | set(prop_objects))
     except scene_mod.EnvironmentError_ as exc:
         raise BakeError(str(exc)) from None
-
-    # the core's world
-    world = core.World(substeps=int(options.substeps), max_creatures=4)
     try:
-        for mesh in env.meshes:
+        table = materials_mod.table()
+    except materials_mod.MaterialError as exc:
+        raise BakeError(str(exc)) from None
+    depsgraph = context.evaluated_depsgraph_get()
+    try:
+        props = [props_mod.read_prop(o, depsgraph) for o in prop_objects]
+    except props_mod.PropError as exc:
+        raise BakeError(str(exc)) from None
+
+    # the core's world: meshes and props with their materials (from the material table)
+    world = core.World(substeps=int(options.substeps), max_creatures=4,
+                       max_props=max(1, len(props)))
+    material_ids: dict[str, int] = {}
+
+    def material_id(obj: bpy.types.Object) -> int:
+        found = props_mod.resolve_material(obj, table)
+        if found is None or found.name == "default":
+            return 0
+        if found.name not in material_ids:
+            material_ids[found.name] = world.add_material(found.name, **found.kwargs())
+        return material_ids[found.name]
+
+    try:
+        for index, mesh in enumerate(env.meshes):
             world.add_mesh(np.ascontiguousarray(mesh.positions, np.float64),
                            np.ascontiguousarray(mesh.triangles, np.int32))
+            obj = bpy.data.objects.get(mesh.name)
+            if obj is not None:
+                mid = material_id(obj)
+                if mid:
+                    world.set_mesh_material(index, mid)
+        props_mod.add_to_world(world, props, material_id)
         world.commit()
+    except props_mod.PropError as exc:
+        raise BakeError(str(exc)) from None
     except core.ScuttleError as exc:
         raise BakeError(f"environment ({env.label}): {exc}") from None
 
@@ -333,9 +367,10 @@ def prepare(context: bpy.types.Context, armature: bpy.types.Object,
         "leg_detection": creature.model.leg_detection, "substeps": int(options.substeps),
         "scuttle_version": core.__version__,
     }
+    meta["props"] = [p.obj.name for p in props]
     return Prepared(core, armature, creature, env, world, cid, int(start), int(end), fps, seed,
                     scale, tuple(float(v) for v in start_point), heading, steer, goals, follower,
-                    meta)
+                    meta, props)
 
 
 def options_from_take(action: bpy.types.Action) -> BakeOptions:
@@ -411,6 +446,11 @@ def simulate(prepared: Prepared, progress: ProgressFn | None = None, chunk: int 
         "leg_flags": np.zeros((count, legs), dtype=np.int32),
         "targets": np.zeros((count, legs, 3)), "contacts": np.zeros((count, legs, 3)),
     }
+    prop_count = len(prepared.props)
+    props = {"position": np.zeros((count, prop_count, 3)),
+             "rotation": np.zeros((count, prop_count, 4))} if prop_count else {}
+    for i in range(prop_count):
+        props["position"][0, i], props["rotation"][0, i] = prepared.world.read_prop(i)
     began = time.perf_counter()
     _read_row(prepared.world, prepared.creature_id, outputs, 0)
     dt = 1.0 / prepared.fps
@@ -429,7 +469,9 @@ def simulate(prepared: Prepared, progress: ProgressFn | None = None, chunk: int 
         out = [None] * prepared.world.creature_count
         out[prepared.creature_id] = views
         try:
-            prepared.world.run(n, dt, out, goals)
+            prop_views = ({k: v[1 + done:1 + done + n] for k, v in props.items()}
+                          if prop_count else None)
+            prepared.world.run(n, dt, out, goals, props=prop_views)
         except core.ScuttleError as exc:
             raise BakeError(f"simulation failed at frame {prepared.frame_start + done + 1}: "
                             f"{exc}") from None
@@ -442,7 +484,7 @@ def simulate(prepared: Prepared, progress: ProgressFn | None = None, chunk: int 
             raise BakeError(f"simulation produced a non-finite {key} at frame "
                             f"{prepared.frame_start + bad}")
     frames = np.arange(prepared.frame_start, prepared.frame_end + 1, dtype=np.float64)
-    return Simulation(frames, outputs, time.perf_counter() - began)
+    return Simulation(frames, outputs, time.perf_counter() - began, props)
 
 
 def take_actions(armature: bpy.types.Object) -> list[bpy.types.Action]:
@@ -520,6 +562,10 @@ def write_take(context: bpy.types.Context, prepared: Prepared, sim: Simulation) 
         if pose_bone.name in rotations:
             pose_bone.rotation_mode = "QUATERNION"
     compat.assign_action(armature, action)
+    # the props' motion: one action per moved prop, named after the take
+    if prepared.props and sim.props:
+        props_mod.write_takes(prepared.props, name, number, armature.name, sim.frames,
+                              sim.props["position"], sim.props["rotation"])
     # keep the settings in step with what was baked
     attributes_to_settings(creature.data, armature.scuttle)
     creature_mod.store_mapping(armature, creature)
