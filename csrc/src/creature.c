@@ -255,6 +255,7 @@ sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creat
             sim->normal = up;
         }
         sim->previous = sc_physics_position(env->physics, sim->body);
+        sim->reached = sim->contact;
     }
     return SC_OK;
 }
@@ -299,6 +300,23 @@ static void leg_parent(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
         quat_rotate(root_inverse, v3_sub(m->rest_world_pos[parent], m->rest_world_pos[m->root]));
     *parent_pos = v3_add(position, quat_rotate(root_rotation, v3_scale(rel, c->scale)));
     *parent_rot = quat_mul(root_rotation, quat_mul(root_inverse, m->rest_world_rot[parent]));
+}
+
+/* p, or where the line from the coxa toward it first meets a surface: a foot point seen from
+   the coxa, never behind a surface (inside a solid) */
+static sc_vec3 in_view_of_coxa(const sc_creature *c, const sc_creature_env *env, int leg,
+                               sc_vec3 position, sc_quat rotation, sc_vec3 p)
+{
+    sc_vec3 coxa =
+        v3_add(position, quat_rotate(rotation, v3_scale(c->model->legs[leg].coxa_body, c->scale)));
+    sc_vec3 d = v3_sub(p, coxa);
+    double distance = v3_len(d), t;
+    sc_vec3 n;
+    if (distance > 1e-12 &&
+        sc_query_raycast(env->query, coxa, v3_scale(d, 1.0 / distance), distance, &t, &n) &&
+        v3_dot(n, d) < 0)
+        return v3_madd(coxa, d, fmax(0.0, t - c->foot_radius) / distance);
+    return p;
 }
 
 /* whether leg, with the body at position and rotation, can put its foot on point within its
@@ -427,6 +445,21 @@ static int path_blocked(const sc_creature *c, const sc_creature_env *env, const 
     return 0;
 }
 
+/* the length of a stride's path, summed over short chords */
+static double bezier_length(const sc_leg_sim *sim)
+{
+    const int samples = 12;
+    double length = 0;
+    sc_vec3 up = v3_len(sim->lift) > 0 ? sim->lift : v3(0, 0, 1);
+    sc_vec3 a = path_point(sim, 0.0, up);
+    for (int k = 1; k <= samples; k++) {
+        sc_vec3 b = path_point(sim, (double)k / samples, up);
+        length += v3_dist(a, b);
+        a = b;
+    }
+    return length;
+}
+
 /* a cubic Bezier stride from the target's origin onto the foothold: lifting off along the
    origin's normal, arriving along the foothold's, and ending just inside it so that it strikes */
 static void plan_bezier(sc_creature *c, const sc_creature_env *env, sc_leg_sim *sim, sc_vec3 up,
@@ -491,7 +524,15 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     sc_quat turned = quat_mul(quat_axis_angle(up, yaw_rate * (swing + 0.5 * stance)), rotation);
     sc_vec3 rest = v3_add(body_then, quat_rotate(turned, v3_scale(ml->rest_foot_body, c->scale)));
     sc_vec3 landing = v3_madd(rest, v, 0.5 * stance);
+    /* the stride starts from the foot: a target node the foot could not follow (left behind by
+       a body that climbed on) first comes back to it */
     sc_vec3 origin = sc_physics_position(env->physics, sim->body);
+    sc_vec3 foot_node = in_view_of_coxa(c, env, leg, position, rotation,
+                                        v3_madd(sim->reached, sim->normal, c->foot_radius));
+    if (v3_dist(origin, foot_node) > 0.1 * ml->info.length * c->scale) {
+        origin = foot_node;
+        sc_physics_set_position(env->physics, sim->body, origin);
+    }
     double jitter = 0.92 + 0.16 * sc_creature_random(c);
     double longest = la->max_stride * c->scale * jitter;
     double height = la->max_height * c->scale * (0.85 + 0.3 * sc_creature_random(c));
@@ -526,8 +567,10 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     }
     if (!even) {
         plan_bezier(c, env, sim, up, hold, hold_normal, fmax(height, 0.25 * v3_dist(origin, hold)));
-        /* a Bezier strikes at its end: the same swing time as the ellipse's half path */
-        sim->duration *= 0.5;
+        /* a Bezier strikes at its end: the same swing time as the ellipse's half path, longer
+           for a path so long that the foot could not keep up with the ellipse's pace */
+        double pace = longest / (0.5 * sim->duration);
+        sim->duration = fmax(0.5 * sim->duration, bezier_length(sim) / pace);
     }
     sim->elapsed = 0;
     sim->touched = 0;
@@ -847,6 +890,14 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                     sim->touch_normal = normal;
                     sc_physics_set_position(env->physics, sim->body,
                                             v3_madd(point, normal, c->foot_radius));
+                } else if (!leg_reaches(c, i, position, rotation, point, normal)) {
+                    /* a strike the leg cannot hold is a failed one: the node rests on what it
+                       struck and the search reflex takes over from there */
+                    sc_physics_set_position(env->physics, sim->body,
+                                            v3_madd(point, normal, c->foot_radius));
+                    sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
+                    sim->state = SC_LEG_SEARCH;
+                    sim->search_probe = 0;
                 } else if (swing_long_enough(sim, env)) {
                     anchor(c, env, i, point, normal);
                     orient = 1;
@@ -864,8 +915,12 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                 sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
             }
         } else if (sim->state == SC_LEG_SEARCH) {
-            /* search reflex: probe in widening circles; give up by retracting to the rest place */
-            int found = sc_reflex_search(c, env, i, position, rotation, &point, &normal);
+            /* search reflex: probe in widening circles; give up by retracting to the rest place.
+               The foot is off the ground for two frames at least, as in any swing */
+            sim->elapsed += dt;
+            int found = 0;
+            if (sim->elapsed >= 2.0 * env->frame_dt - 1e-12)
+                found = sc_reflex_search(c, env, i, position, rotation, &point, &normal);
             if (found > 0 && !may_anchor(c, env, normal))
                 found = 0;
             if (found > 0) {
@@ -947,53 +1002,94 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
     }
 }
 
+/* solves leg's IK for the body at position and rotation from a warm start; returns the error */
+static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_vec3 position,
+                        sc_quat rotation)
+{
+    const sc_model_leg *leg = &c->model->legs[i];
+    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    sc_vec3 parent_pos;
+    sc_quat parent_rot;
+    leg_parent(c, i, position, rotation, &parent_pos, &parent_rot);
+    sc_vec3 target = foot_of(c, env, i, up);
+    /* a swinging foot is only asked for what the leg can reach */
+    if (c->legs[i].state != SC_LEG_STANCE) {
+        sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(leg->coxa_body, c->scale)));
+        sc_vec3 out = v3_sub(target, coxa);
+        double most = RESIST_SHARE * leg->reach * c->scale;
+        if (v3_len(out) > most)
+            target = v3_madd(coxa, v3_norm(out), most);
+    }
+    /* the knees stay above the surface the foot stands on (or last stood on) */
+    sc_ik_def def = sc_default_ik_def();
+    def.use_floor = 1;
+    def.floor_point = c->legs[i].contact;
+    def.floor_normal = c->legs[i].normal;
+    /* warm start where the joints are heading: last frame's change carried on */
+    double *angles = c->legs[i].angles;
+    for (int j = 0; j < leg->info.joint_count; j++) {
+        double last = angles[j];
+        angles[j] += angles[j] - c->legs[i].previous_angles[j];
+        c->legs[i].previous_angles[j] = last;
+    }
+    sc_ik_result result;
+    sc_ik_solve_leg(c->model, i, &parent_pos, &parent_rot, c->scale, &target, &def, angles,
+                    &result);
+    c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
+    c->legs[i].shortfall = v3_sub(target, result.end);
+    c->legs[i].reached = result.end;
+    return result.error;
+}
+
 void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
 {
     const sc_model *m = c->model;
+    int n = m->leg_count;
     sc_vec3 position;
     sc_quat rotation;
     sc_creature_body(c, env, &position, &rotation);
-    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
-    sc_ik_def def = sc_default_ik_def();
-    for (int i = 0; i < m->leg_count; i++) {
+    double angles[SC_MAX_LEGS][SC_MAX_LEG_JOINTS], previous[SC_MAX_LEGS][SC_MAX_LEG_JOINTS];
+    for (int i = 0; i < n; i++) {
+        memcpy(angles[i], c->legs[i].angles, sizeof angles[i]);
+        memcpy(previous[i], c->legs[i].previous_angles, sizeof previous[i]);
+    }
+    double error[SC_MAX_LEGS];
+    int unholdable = 0;
+    for (int i = 0; i < n; i++) {
+        error[i] = solve_leg(c, env, i, position, rotation);
+        unholdable += c->legs[i].state == SC_LEG_STANCE &&
+                      error[i] > RELEASE_SHARE * m->legs[i].info.length * c->scale;
+    }
+    /* limb integrity: a body that moved where planted feet can neither be held nor let go
+       (fewer than half would stay planted) goes back to where it stood a frame earlier */
+    if (unholdable > 0 && unholdable > anchored_count(c) - (n + 1) / 2 && c->settled) {
+        position = c->settled_position;
+        rotation = c->settled_rotation;
+        sc_physics_set_position(env->physics, c->body, position);
+        sc_physics_set_rotation(env->physics, c->body, rotation);
+        sc_physics_set_velocity(env->physics, c->body, v3(0, 0, 0));
+        sc_physics_set_angular_velocity(env->physics, c->body, v3(0, 0, 0));
+        for (int i = 0; i < n; i++) {
+            memcpy(c->legs[i].angles, angles[i], sizeof angles[i]);
+            memcpy(c->legs[i].previous_angles, previous[i], sizeof previous[i]);
+            error[i] = solve_leg(c, env, i, position, rotation);
+        }
+    }
+    c->settled = 1;
+    c->settled_position = position;
+    c->settled_rotation = rotation;
+    for (int i = 0; i < n; i++) {
         const sc_model_leg *leg = &m->legs[i];
-        sc_vec3 parent_pos;
-        sc_quat parent_rot;
-        leg_parent(c, i, position, rotation, &parent_pos, &parent_rot);
-        sc_vec3 target = foot_of(c, env, i, up);
-        /* a swinging foot is only asked for what the leg can reach */
-        if (c->legs[i].state != SC_LEG_STANCE) {
-            sc_vec3 coxa =
-                v3_add(position, quat_rotate(rotation, v3_scale(leg->coxa_body, c->scale)));
-            sc_vec3 out = v3_sub(target, coxa);
-            double most = RESIST_SHARE * leg->reach * c->scale;
-            if (v3_len(out) > most)
-                target = v3_madd(coxa, v3_norm(out), most);
-        }
-        /* the knees stay above the surface the foot stands on (or last stood on) */
-        def.use_floor = 1;
-        def.floor_point = c->legs[i].contact;
-        def.floor_normal = c->legs[i].normal;
-        /* warm start where the joints are heading: last frame's change carried on */
-        double *angles = c->legs[i].angles;
-        for (int j = 0; j < leg->info.joint_count; j++) {
-            double last = angles[j];
-            angles[j] += angles[j] - c->legs[i].previous_angles[j];
-            c->legs[i].previous_angles[j] = last;
-        }
-        sc_ik_result result;
-        sc_ik_solve_leg(m, i, &parent_pos, &parent_rot, c->scale, &target, &def, c->legs[i].angles,
-                        &result);
-        c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
-        c->legs[i].shortfall = v3_sub(target, result.end);
         /* limb integrity: a planted foot the leg can no longer hold lets go where it is and
            steps again rather than slide, as long as half the feet stay planted */
         if (c->legs[i].state == SC_LEG_STANCE &&
-            result.error > RELEASE_SHARE * leg->info.length * c->scale &&
-            (anchored_count(c) - 1) * 2 >= m->leg_count) {
+            error[i] > RELEASE_SHARE * leg->info.length * c->scale &&
+            (anchored_count(c) - 1) * 2 >= n) {
+            sc_vec3 end = in_view_of_coxa(c, env, i, position, rotation,
+                                          v3_sub(c->legs[i].contact, c->legs[i].shortfall));
             sc_physics_set_position(env->physics, c->legs[i].body,
-                                    v3_madd(result.end, c->legs[i].normal, c->foot_radius));
-            c->legs[i].contact = result.end;
+                                    v3_madd(end, c->legs[i].normal, c->foot_radius));
+            c->legs[i].contact = end;
             start_stride(c, env, i, position, rotation,
                          m->attributes.init_duration * c->time_scale);
         }

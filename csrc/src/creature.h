@@ -18,6 +18,7 @@ typedef struct sc_leg_sim {
     int pending;       /* the gait or a reflex asked this leg to step */
     int unreachable;   /* the last IK solve could not put the foot on its target */
     sc_vec3 shortfall; /* target minus the foot the last IK solve reached, world */
+    sc_vec3 reached;   /* the foot the last IK solve reached, world */
     sc_vec3 contact;   /* last contact point (foot on the surface) */
     sc_vec3 normal;    /* surface normal there */
     sc_vec3 previous;  /* target centre before the current substep */
@@ -63,6 +64,9 @@ typedef struct sc_creature {
     sc_vec3 target_up;   /* orientation module: up the anchored feet ask for */
     sc_vec3 heading;     /* the last steering direction on the surface */
     int orient_accurate; /* 1 when the last update used the weighted plane fit */
+    int settled;         /* 1 once a pose has been solved with every planted foot held */
+    sc_vec3 settled_position;
+    sc_quat settled_rotation; /* the body where it last stood with every planted foot held */
     sc_leg_sim legs[SC_MAX_LEGS];
     double *bone_rotations; /* [4 * bone_count], refreshed by sc_creature_solve_pose */
 } sc_creature;

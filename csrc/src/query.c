@@ -387,7 +387,9 @@ static bool nearest_callback(struct RTCPointQueryFunctionArguments *args)
     if (d >= r->distance)
         return false;
     sc_vec3 n = v3_norm(v3_cross(v3_sub(b, a), v3_sub(c, a)));
-    if (v3_dot(n, v3_sub(p, q)) < 0)
+    /* face the query point; a point on the surface itself keeps the winding's side */
+    double on_surface = 1e-6 * (1.0 + v3_len(p));
+    if (d > on_surface && v3_dot(n, v3_sub(p, q)) < 0)
         n = v3_scale(n, -1);
     if (prop) {
         q = v3_add(prop->position, quat_rotate(prop->rotation, q));
