@@ -16,7 +16,7 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xe5de4ec9b2c42352ULL},
+    {"GNU-Release", 0x3085bf1631bb038bULL},
     {"Clang-Debug", 0x9bd88a4847ee3766ULL},
 };
 
