@@ -631,6 +631,16 @@ sc_body_frame sc_model_body_frame(const sc_model *model)
     return model->frame;
 }
 
+void sc_model_body_hull(const sc_model *model, double corners[24])
+{
+    /* the hull is kept in the body frame; the root bone's frame is root_in_body from it */
+    sc_quat to_root = quat_conj(model->root_in_body);
+    for (int k = 0; k < 8; k++) {
+        sc_vec3 c = quat_rotate(to_root, model->hull[k]);
+        corners[3 * k] = c.x, corners[3 * k + 1] = c.y, corners[3 * k + 2] = c.z;
+    }
+}
+
 sc_status sc_model_leg_info(const sc_model *model, int leg, sc_leg_info *out)
 {
     if (leg < 0 || leg >= model->leg_count)

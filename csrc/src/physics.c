@@ -11,6 +11,11 @@
 
 #define PHYSICS_MAX_MESHES 1024
 #define PHYSICS_CONTACTS_PER_PAIR 8
+/* collision categories: creature hulls meet the world as convex hulls (never each other) and
+   each other as boxes (ODE's box-box test is robust where convex-convex lets thin hulls sink
+   into one another) */
+#define CATEGORY_HULL 4UL
+#define CATEGORY_HULL_BOX 2UL
 
 typedef struct physics_mesh {
     dTriMeshDataID data;
@@ -46,6 +51,7 @@ struct sc_physics {
     int body_count;
     dBodyID *bodies;
     dGeomID *geoms;            /* a hull body's collision geom, NULL for target-node spheres */
+    dGeomID *boxes;            /* a hull body's box for hull-vs-hull contacts, off by default */
     physics_hull *hulls;       /* one per body slot, used by hull bodies */
     unsigned long random_seed; /* this world's state of ODE's solver randomisation */
     int mesh_count;
@@ -86,10 +92,12 @@ sc_status sc_physics_create(sc_vec3 gravity, int max_bodies, sc_physics **out, c
     p->bodies = calloc((size_t)max_bodies, sizeof(dBodyID));
     p->geoms = calloc((size_t)max_bodies, sizeof(dGeomID));
     p->hulls = calloc((size_t)max_bodies, sizeof(physics_hull));
-    if (!p->bodies || !p->geoms || !p->hulls) {
+    p->boxes = calloc((size_t)max_bodies, sizeof(dGeomID));
+    if (!p->bodies || !p->geoms || !p->hulls || !p->boxes) {
         free(p->bodies);
         free(p->geoms);
         free(p->hulls);
+        free(p->boxes);
         free(p);
         return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory creating the physics world");
     }
@@ -135,6 +143,7 @@ sc_status sc_physics_add_static_mesh(sc_physics *p, const double *positions, int
                                 3 * triangle_count, 3 * sizeof(dTriIndex));
     dGeomTriMeshDataPreprocess2(m->data, 1U << dTRIDATAPREPROCESS_BUILD_FACE_ANGLES, NULL);
     m->geom = dCreateTriMesh(p->space, m->data, NULL, NULL, NULL);
+    dGeomSetCollideBits(m->geom, ~CATEGORY_HULL_BOX);
     m->material = 0;
     dGeomSetData(m->geom, &m->material);
     p->mesh_count++;
@@ -193,7 +202,18 @@ int sc_physics_add_hull_body(sc_physics *p, double mass, sc_vec3 lo, sc_vec3 hi,
     build_box_hull(h, lo, hi);
     dGeomID g = dCreateConvex(p->space, h->planes, 6, h->points, 8, h->polygons);
     dGeomSetBody(g, b);
+    dGeomSetCategoryBits(g, CATEGORY_HULL);
+    dGeomSetCollideBits(g, ~(CATEGORY_HULL | CATEGORY_HULL_BOX));
     p->geoms[handle] = g;
+    /* the same box for contacts with other creatures, enabled only while one is near */
+    sc_vec3 size = v3_sub(hi, lo), centre = v3_scale(v3_add(lo, hi), 0.5);
+    dGeomID box = dCreateBox(p->space, size.x, size.y, size.z);
+    dGeomSetBody(box, b);
+    dGeomSetOffsetPosition(box, centre.x, centre.y, centre.z);
+    dGeomSetCategoryBits(box, CATEGORY_HULL_BOX);
+    dGeomSetCollideBits(box, CATEGORY_HULL_BOX);
+    dGeomDisable(box);
+    p->boxes[handle] = box;
     dBodySetPosition(b, position.x, position.y, position.z);
     dQuaternion q = {rotation.w, rotation.x, rotation.y, rotation.z};
     dBodySetQuaternion(b, q);
@@ -219,6 +239,26 @@ void sc_physics_set_colliding(sc_physics *p, int body, int colliding)
     if (!g || (dGeomIsEnabled(g) != 0) == (colliding != 0))
         return;
     if (colliding)
+        dGeomEnable(g);
+    else
+        dGeomDisable(g);
+}
+
+void sc_physics_set_hull_contacts(sc_physics *p, int body, int on, double margin)
+{
+    dGeomID g = p->boxes[body];
+    if (!g)
+        return;
+    if (on) {
+        /* grown by the margin on every side: the contact is found before the hulls overlap */
+        physics_hull *h = &p->hulls[body];
+        double m = 2 * fmax(margin, 0.0);
+        dGeomBoxSetLengths(g, h->points[21] - h->points[0] + m, h->points[22] - h->points[1] + m,
+                           h->points[23] - h->points[2] + m);
+    }
+    if ((dGeomIsEnabled(g) != 0) == (on != 0))
+        return;
+    if (on)
         dGeomEnable(g);
     else
         dGeomDisable(g);
@@ -373,6 +413,7 @@ void sc_physics_free(sc_physics *p)
     free(p->bodies);
     free(p->geoms);
     free(p->hulls);
+    free(p->boxes);
     free(p);
 }
 
@@ -521,6 +562,7 @@ sc_status sc_physics_add_prop(sc_physics *p, const sc_prop_def *def, int capacit
     }
     prop->material = def->material;
     dGeomSetData(prop->geom, &prop->material);
+    dGeomSetCollideBits(prop->geom, ~CATEGORY_HULL_BOX);
     dQuaternion q = {def->rotation.w, def->rotation.x, def->rotation.y, def->rotation.z};
     sc_vec3 at = v3_add(def->position, quat_rotate(def->rotation, prop->com));
     if (def->dynamic) {

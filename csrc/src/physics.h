@@ -29,6 +29,10 @@ int sc_physics_add_sphere_body(sc_physics *physics, double mass, double radius, 
  */
 void sc_physics_set_colliding(sc_physics *physics, int body, int colliding);
 
+/* turns a hull body's contacts with other creatures' hulls on or off (off when created); while
+ * on, its box is grown by margin on every side */
+void sc_physics_set_hull_contacts(sc_physics *physics, int body, int on, double margin);
+
 /* makes a body kinematic (anchored, moved only by the caller) or dynamic again */
 void sc_physics_set_kinematic(sc_physics *physics, int body, int kinematic);
 

@@ -257,20 +257,26 @@ static void sync_props(sc_world *w)
     sc_query_update(w->query);
 }
 
-/* creatures near each other collide hull against hull, whatever their whiskers feel */
-static void gate_hulls(sc_world *w)
+/* creatures near each other collide hull against hull (their boxes), whatever their whiskers
+   feel; the boxes of creatures with nobody near stay out of the narrow phase, and a box is
+   grown by the distance its corners may cover in the substep h, so that hulls meeting fast are
+   caught before they overlap */
+static void gate_hulls(sc_world *w, double h)
 {
     for (int i = 0; i < w->creature_count; i++) {
         const sc_creature *a = &w->creatures[i];
         sc_vec3 pa = sc_physics_position(w->physics, a->body);
-        for (int j = i + 1; j < w->creature_count; j++) {
+        int near = 0;
+        for (int j = 0; j < w->creature_count && !near; j++) {
             const sc_creature *b = &w->creatures[j];
-            sc_vec3 pb = sc_physics_position(w->physics, b->body);
-            if (v3_dist(pa, pb) < 1.5 * (a->hull_radius + b->hull_radius)) {
-                sc_physics_set_colliding(w->physics, a->body, 1);
-                sc_physics_set_colliding(w->physics, b->body, 1);
-            }
+            near = j != i && v3_dist(pa, sc_physics_position(w->physics, b->body)) <
+                                 1.5 * (a->hull_radius + b->hull_radius);
         }
+        double travel =
+            (v3_len(sc_physics_velocity(w->physics, a->body)) +
+             v3_len(sc_physics_angular_velocity(w->physics, a->body)) * a->hull_radius) *
+            h;
+        sc_physics_set_hull_contacts(w->physics, a->body, near, travel);
     }
 }
 
@@ -288,7 +294,7 @@ sc_status sc_world_step(sc_world *w, double dt, char *err, size_t err_len)
         for (int i = 0; i < w->creature_count; i++)
             sc_creature_pre_step(&w->creatures[i], &env, h);
         if (w->creature_count > 1)
-            gate_hulls(w);
+            gate_hulls(w, h);
         sc_physics_step(w->physics, h);
         if (w->dynamic_props)
             sync_props(w);

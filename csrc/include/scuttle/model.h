@@ -99,6 +99,11 @@ void sc_model_forward_kinematics(const sc_model *model, const sc_vec3 *root_posi
                                  const sc_quat *root_rotation, double scale,
                                  const double *bone_rotations, double *out_positions);
 
+/** Writes the 8 corners of the body's collision box (x fastest) into corners[24], in the root
+ * bone's frame at scale 1: in world a creature's hull is root_position + root_rotation *
+ * (scale * corner), with the root transform of sc_world_read_creature. */
+void sc_model_body_hull(const sc_model *model, double corners[24]);
+
 #ifdef __cplusplus
 }
 #endif
