@@ -911,6 +911,25 @@ static PyObject *model_body_frame(PyObject *self, PyObject *unused)
                          vec3_tuple(frame.up));
 }
 
+static PyObject *model_body_hull(PyObject *self, PyObject *unused)
+{
+    double c[24];
+    PyObject *corners = PyTuple_New(8);
+    (void)unused;
+    if (!corners)
+        return NULL;
+    sc_model_body_hull(((ModelObject *)self)->model, c);
+    for (int k = 0; k < 8; k++) {
+        PyObject *corner = Py_BuildValue("(ddd)", c[3 * k], c[3 * k + 1], c[3 * k + 2]);
+        if (!corner) {
+            Py_DECREF(corners);
+            return NULL;
+        }
+        PyTuple_SetItem(corners, k, corner);
+    }
+    return corners;
+}
+
 static PyObject *model_forward_kinematics(PyObject *self, PyObject *args, PyObject *kwds)
 {
     static char *kwlist[] = {"root_position",  "root_rotation", "scale",
@@ -990,6 +1009,9 @@ static PyMethodDef model_methods[] = {
     {"body_frame", model_body_frame, METH_NOARGS,
      "body_frame() -> dict(origin, forward, left, up): returns the body frame in the skeleton "
      "frame."},
+    {"body_hull", model_body_hull, METH_NOARGS,
+     "body_hull() -> 8 (x, y, z) corners of the body's collision box in the root bone's frame at "
+     "scale 1 (x fastest): in world, root_position + root_rotation * (scale * corner)."},
     {"forward_kinematics", (PyCFunction)(void (*)(void))model_forward_kinematics,
      METH_VARARGS | METH_KEYWORDS,
      "forward_kinematics(root_position, root_rotation, scale, bone_rotations, out_positions): "
@@ -1038,14 +1060,15 @@ typedef struct WorldObject {
 
 static PyObject *world_new(PyTypeObject *type, PyObject *args, PyObject *kwds)
 {
-    static char *kwlist[] = {"gravity", "substeps", "max_creatures", "max_props", NULL};
+    static char *kwlist[] = {"gravity",   "substeps",       "max_creatures",
+                             "max_props", "prop_tolerance", NULL};
     sc_world_def def = sc_default_world_def();
     PyObject *gravity = NULL;
     WorldObject *self;
     char err[ERR_LEN] = "";
     sc_status status;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "|Oiii:World", kwlist, &gravity, &def.substeps,
-                                     &def.max_creatures, &def.max_props))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "|Oiiid:World", kwlist, &gravity, &def.substeps,
+                                     &def.max_creatures, &def.max_props, &def.prop_tolerance))
         return NULL;
     if (arg_vec3(gravity, "gravity", &def.gravity) < 0)
         return NULL;

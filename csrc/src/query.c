@@ -22,6 +22,7 @@ typedef struct query_prop {
     query_mesh mesh;
     sc_vec3 position; /* the instance's frame in world */
     sc_quat rotation;
+    double radius; /* farthest vertex from the frame's origin */
 } query_prop;
 
 struct sc_query {
@@ -191,6 +192,10 @@ sc_status sc_query_add_prop(sc_query *q, const double *positions, int vertex_cou
     rtcSetGeometryInstancedScene(prop->instance, prop->scene);
     prop->position = position;
     prop->rotation = rotation;
+    prop->radius = 0;
+    for (int i = 0; i < vertex_count; i++)
+        prop->radius = fmax(
+            prop->radius, v3_len(v3(positions[3 * i], positions[3 * i + 1], positions[3 * i + 2])));
     set_instance_transform(prop);
     unsigned id = rtcAttachGeometry(q->props_scene, prop->instance);
     rtcReleaseGeometry(prop->instance);
@@ -201,11 +206,15 @@ sc_status sc_query_add_prop(sc_query *q, const double *positions, int vertex_cou
     return SC_OK;
 }
 
-void sc_query_set_prop_pose(sc_query *q, int prop, sc_vec3 position, sc_quat rotation)
+void sc_query_set_prop_pose(sc_query *q, int prop, sc_vec3 position, sc_quat rotation,
+                            double tolerance)
 {
     query_prop *p = &q->props[prop];
-    if (v3_dist(p->position, position) == 0 && p->rotation.w == rotation.w &&
-        p->rotation.x == rotation.x && p->rotation.y == rotation.y && p->rotation.z == rotation.z)
+    /* how far any point of the shape moved: the origin's move plus the turn at the radius */
+    double dot = fabs(p->rotation.w * rotation.w + p->rotation.x * rotation.x +
+                      p->rotation.y * rotation.y + p->rotation.z * rotation.z);
+    double turn = 2 * acos(fmin(1.0, dot));
+    if (v3_dist(p->position, position) + turn * p->radius <= tolerance)
         return;
     p->position = position;
     p->rotation = rotation;
@@ -213,11 +222,13 @@ void sc_query_set_prop_pose(sc_query *q, int prop, sc_vec3 position, sc_quat rot
     q->props_dirty = 1;
 }
 
-void sc_query_update(sc_query *q)
+int sc_query_update(sc_query *q)
 {
-    if (q->props_scene && q->props_dirty)
+    int dirty = q->props_scene && q->props_dirty;
+    if (dirty)
         rtcCommitScene(q->props_scene);
     q->props_dirty = 0;
+    return dirty;
 }
 
 sc_status sc_query_commit(sc_query *q, char *err, size_t err_len)

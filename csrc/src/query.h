@@ -38,11 +38,14 @@ sc_status sc_query_add_prop(sc_query *query, const double *positions, int vertex
                             const int32_t *triangles, int triangle_count, sc_vec3 position,
                             sc_quat rotation, int capacity, int *out_id, char *err, size_t err_len);
 
-/* moves a prop's instance; the change is seen after sc_query_update */
-void sc_query_set_prop_pose(sc_query *query, int prop, sc_vec3 position, sc_quat rotation);
+/* moves a prop's instance unless no point of it would move more than tolerance metres from
+ * where the queries see it; the change is seen after sc_query_update */
+void sc_query_set_prop_pose(sc_query *query, int prop, sc_vec3 position, sc_quat rotation,
+                            double tolerance);
 
-/* re-commits the props scene when a prop moved (the static scene is never rebuilt) */
-void sc_query_update(sc_query *query);
+/* re-commits the props scene when a prop moved (the static scene is never rebuilt); returns
+ * whether it did */
+int sc_query_update(sc_query *query);
 
 /* sc_query_raycast that also tells which mesh or prop was hit */
 int sc_query_raycast_hit(const sc_query *query, sc_vec3 origin, sc_vec3 dir, double max_t,

@@ -41,6 +41,7 @@ sc_world_def sc_default_world_def(void)
     def.substeps = 4;
     def.max_creatures = 256;
     def.max_props = 1024;
+    def.prop_tolerance = 0.0005;
     return def;
 }
 
@@ -104,6 +105,8 @@ sc_status sc_world_create(const sc_world_def *def, sc_world **out, char *err, si
         return sc_fail(SC_ERR_INVALID, err, err_len, "world: max_creatures must be 1..65536");
     if (!v3_finite(d.gravity))
         return sc_fail(SC_ERR_INVALID, err, err_len, "world: gravity must be finite");
+    if (!(d.prop_tolerance >= 0 && d.prop_tolerance < 1e3))
+        return sc_fail(SC_ERR_INVALID, err, err_len, "world: prop_tolerance must be 0..1000 m");
     if (d.max_props < 0 || d.max_props > 1000000)
         return sc_fail(SC_ERR_INVALID, err, err_len, "world: max_props must be 0..1000000");
     sc_world *w = calloc(1, sizeof *w);
@@ -243,8 +246,11 @@ sc_status sc_world_set_steering(sc_world *w, int id, const sc_steering *steering
     return SC_OK;
 }
 
-/* moves the props' Embree instances to where ODE has put the awake bodies */
-static void sync_props(sc_world *w)
+/* moves the props' Embree instances to where ODE has put the awake bodies, those that strayed
+   more than the tolerance from where the queries see them, and re-commits the props scene at most
+   once per frame (a re-commit costs about as much as the rest of a 16-creature step: see
+   tests/bench/bench_props.c); returns whether it re-committed */
+static int sync_props(sc_world *w)
 {
     for (int i = 0; i < w->prop_count; i++) {
         if (!sc_physics_prop_awake(w->physics, i))
@@ -252,9 +258,9 @@ static void sync_props(sc_world *w)
         sc_vec3 p;
         sc_quat q;
         sc_physics_prop_pose(w->physics, i, &p, &q);
-        sc_query_set_prop_pose(w->query, i, p, q);
+        sc_query_set_prop_pose(w->query, i, p, q, w->def.prop_tolerance);
     }
-    sc_query_update(w->query);
+    return sc_query_update(w->query);
 }
 
 /* creatures near each other collide hull against hull (their boxes), whatever their whiskers
@@ -290,14 +296,15 @@ sc_status sc_world_step(sc_world *w, double dt, char *err, size_t err_len)
     w->strikes.count = 0;
     sc_creature_env env = env_of(w);
     double h = dt / w->def.substeps;
+    int synced = 0;
     for (int s = 0; s < w->def.substeps; s++) {
         for (int i = 0; i < w->creature_count; i++)
             sc_creature_pre_step(&w->creatures[i], &env, h);
         if (w->creature_count > 1)
             gate_hulls(w, h);
         sc_physics_step(w->physics, h);
-        if (w->dynamic_props)
-            sync_props(w);
+        if (w->dynamic_props && !synced)
+            synced = sync_props(w);
         for (int i = 0; i < w->creature_count; i++)
             sc_creature_post_step(&w->creatures[i], &env, h);
     }

@@ -18,6 +18,8 @@ typedef struct sc_world_def {
     int substeps;      /* physics substeps per sc_world_step call, default 4 */
     int max_creatures; /* capacity reserved up front so stepping never allocates, default 256 */
     int max_props; /* props the world may hold (props.h), reserved with the first, default 1024 */
+    double prop_tolerance; /* metres a moving prop may stray from where feet and whiskers see it
+                              before its queries are rebuilt, default 0.0005 (0: every move) */
 } sc_world_def;
 
 /** Returns the default world settings. */
