@@ -57,22 +57,30 @@ def _parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", parser_class=_Parser)
 
     bake = sub.add_parser("bake", help="bake a walk onto a creature and save the .blend")
-    bake.add_argument("--rig", help="PATH.skeleton.xml (or a rig name from rigs/) to import first")
-    bake.add_argument("--armature", help="name of the creature's armature in the .blend")
+    bake.add_argument("--rig", action="append", help="PATH.skeleton.xml (or a rig name from "
+                      "rigs/) to import first; repeat it for several creatures")
+    bake.add_argument("--armature", action="append", help="name of the creature's armature in "
+                      "the .blend; repeat it for several creatures (baked together, after the "
+                      "--rig ones)")
     bake.add_argument("--preset", help="attributes preset: NAME (presets/ or your folder) or PATH")
     bake.add_argument("--scene", help="built-in scene when no .blend is opened: flat, stairs, "
-                      "stairs_down, wall, box_room, table, pole, torus_knot, rubble")
+                      "stairs_down, wall, box_room, table, pole, torus_knot, rubble, pile, glass, "
+                      "sand")
     bake.add_argument("--environment", help="collection whose meshes are walked on")
-    bake.add_argument("--start", help="X,Y,Z near which the creature starts standing")
-    bake.add_argument("--heading", type=float, help="start heading in degrees about the surface "
-                      "normal, counter-clockwise from world +X")
-    bake.add_argument("--goal", help="X,Y,Z point or OBJECT name to walk to")
+    bake.add_argument("--start", action="append", help="X,Y,Z near which the creature starts "
+                      "standing (with several creatures: once for all or once for each, in order)")
+    bake.add_argument("--heading", type=float, action="append", help="start heading in degrees "
+                      "about the surface normal, counter-clockwise from world +X (per creature "
+                      "like --start)")
+    bake.add_argument("--goal", action="append", help="X,Y,Z point or OBJECT name to walk to "
+                      "(per creature like --start)")
     bake.add_argument("--path", help="curve object to follow")
     bake.add_argument("--speed", type=float, help="speed in m/s (0: the creature's MaxSpeed)")
     bake.add_argument("--arrive-radius", type=float, help="stop within this distance of the goal")
     bake.add_argument("--frames", help="frame range A-B (default: the scene's)")
     bake.add_argument("--fps", type=float, help="frames per second (default: the scene's)")
-    bake.add_argument("--seed", type=int, help="random seed (default: the armature's, 1)")
+    bake.add_argument("--seed", type=int, action="append", help="random seed (default: the "
+                      "armature's, 1; per creature like --start)")
     bake.add_argument("--scale", type=float, help="creature scale (the armature's uniform scale)")
     bake.add_argument("--substeps", type=int, default=4, help="physics substeps per frame")
     bake.add_argument("--out", help="PATH.blend to save (default: the opened .blend)")
@@ -248,6 +256,18 @@ def _check_axis(text: str, option: str) -> str:
 
 # commands --------------------------------------------------------------------------------------
 
+def _per_creature(values: list | None, count: int, option: str) -> list:
+    # a repeatable option: absent, once for every creature, or once for each in order
+    if not values:
+        return [None] * count
+    if len(values) == 1:
+        return values * count
+    if len(values) != count:
+        raise CliError(f"{option} is given {len(values)} times for {count} creatures: give it "
+                       "once for all or once for each")
+    return list(values)
+
+
 def cmd_bake(args) -> int:
     import bpy
 
@@ -267,14 +287,15 @@ def cmd_bake(args) -> int:
         raise CliError(f"--fps must be > 0, got {args.fps}")
     if args.scale is not None and not args.scale > 0:
         raise CliError(f"--scale must be > 0, got {args.scale}")
-    if args.seed is not None and args.seed < 0:
-        raise CliError(f"--seed must be >= 0, got {args.seed}")
+    for seed in args.seed or []:
+        if seed < 0:
+            raise CliError(f"--seed must be >= 0, got {seed}")
     if args.speed is not None and not args.speed >= 0:
         raise CliError(f"--speed must be >= 0, got {args.speed}")
-    start = None
-    if args.start is not None:
+    starts = []
+    for text in args.start or []:
         try:
-            start = steering.parse_vector(args.start, "--start")
+            starts.append(steering.parse_vector(text, "--start"))
         except ValueError as exc:
             raise CliError(str(exc)) from None
     attributes = None
@@ -286,16 +307,22 @@ def cmd_bake(args) -> int:
             raise CliError(str(exc)) from None
     if args.take:
         return _bake_take(args, out, report)
-    if args.rig and args.armature:
-        raise CliError("give either --rig or --armature, not both")
     if args.goal and args.path:
         raise CliError("give either --goal or --path, not both")
     if args.scene and bpy.data.filepath:
         raise CliError(f"--scene builds a scene in an empty file, but {bpy.data.filepath} is open")
     if not args.scene and not bpy.data.filepath:
         raise CliError("nothing to walk on: open a .blend or give --scene NAME (flat, stairs, ...)")
+    rigs, names = args.rig or [], args.armature or []
+    count = max(1, len(rigs) + len(names))
+    starts = _per_creature(starts, count, "--start")
+    headings = _per_creature(args.heading, count, "--heading")
+    goals = _per_creature(args.goal, count, "--goal")
+    seeds = _per_creature(args.seed, count, "--seed")
+    if count > 1 and args.scene and None in starts:
+        raise CliError("several creatures in a built-in scene need a --start each")
 
-    # the scene and the creature
+    # the scene and the creatures
     geometry = None
     collection = None
     if args.scene:
@@ -305,13 +332,16 @@ def cmd_bake(args) -> int:
         collection = bpy.data.collections.get(args.environment)
         if collection is None:
             raise CliError(f"no collection named '{args.environment}'")
-    if args.rig:
-        armature = _import_rig(args.rig, scale=args.scale or 1.0)
-    else:
-        armature = _find_armature(args.armature)
-        if args.scale is not None:
-            armature.scale = (args.scale,) * 3
-            bpy.context.view_layer.update()
+    armatures = [_import_rig(rig, scale=args.scale or 1.0) for rig in rigs]
+    if names or not rigs:
+        for name in names or [None]:
+            armature = _find_armature(name)
+            if armature in armatures:
+                raise CliError(f"armature '{armature.name}' is given twice")
+            if args.scale is not None:
+                armature.scale = (args.scale,) * 3
+            armatures.append(armature)
+        bpy.context.view_layer.update()
     if args.fps is not None:
         scene = bpy.context.scene
         if float(args.fps).is_integer():
@@ -319,57 +349,64 @@ def cmd_bake(args) -> int:
         else:
             scene.render.fps, scene.render.fps_base = round(args.fps), round(args.fps) / args.fps
 
-    options = bake_mod.BakeOptions(attributes=attributes,
-                                   attributes_source=f"preset {args.preset}" if args.preset else "",
-                                   environment=collection, start=start, heading=args.heading,
-                                   seed=args.seed, fps=args.fps, speed=args.speed,
-                                   arrive_radius=args.arrive_radius, substeps=args.substeps)
-    if frames is not None:
-        options.frame_start, options.frame_end = frames
-    if args.path:
-        curve = bpy.data.objects.get(args.path)
-        if curve is None or curve.type != "CURVE":
-            raise CliError(f"--path '{args.path}' is not a curve object in the file")
-        options.steering, options.path = "PATH", curve
-    elif args.goal:
-        options.steering = "GOAL"
-        if steering.looks_like_vector(args.goal):
-            try:
-                options.goal_point = steering.parse_vector(args.goal, "--goal")
-            except ValueError as exc:
-                raise CliError(str(exc)) from None
-        else:
-            options.goal_object = bpy.data.objects.get(args.goal)
-            if options.goal_object is None:
-                raise CliError(f"--goal '{args.goal}' is neither an object in the file nor an "
-                               "X,Y,Z point")
-    elif args.speed is not None or args.heading is not None:
-        options.steering = "VELOCITY"
-    elif geometry is not None:
-        options.steering, options.goal_point = "GOAL", geometry.goal
-    if geometry is not None and start is None and not args.rig:
-        options.start = geometry.start
+    group = []
+    for index, armature in enumerate(armatures):
+        options = bake_mod.BakeOptions(attributes=attributes,
+                                       attributes_source=f"preset {args.preset}" if args.preset
+                                       else "", environment=collection, start=starts[index],
+                                       heading=headings[index], seed=seeds[index], fps=args.fps,
+                                       speed=args.speed, arrive_radius=args.arrive_radius,
+                                       substeps=args.substeps)
+        if frames is not None:
+            options.frame_start, options.frame_end = frames
+        goal = goals[index]
+        if args.path:
+            curve = bpy.data.objects.get(args.path)
+            if curve is None or curve.type != "CURVE":
+                raise CliError(f"--path '{args.path}' is not a curve object in the file")
+            options.steering, options.path = "PATH", curve
+        elif goal:
+            options.steering = "GOAL"
+            if steering.looks_like_vector(goal):
+                try:
+                    options.goal_point = steering.parse_vector(goal, "--goal")
+                except ValueError as exc:
+                    raise CliError(str(exc)) from None
+            else:
+                options.goal_object = bpy.data.objects.get(goal)
+                if options.goal_object is None:
+                    raise CliError(f"--goal '{goal}' is neither an object in the file nor an "
+                                   "X,Y,Z point")
+        elif args.speed is not None or headings[index] is not None:
+            options.steering = "VELOCITY"
+        elif geometry is not None:
+            options.steering, options.goal_point = "GOAL", geometry.goal
+        if geometry is not None and starts[index] is None and not rigs:
+            options.start = geometry.start
+        group.append((armature, options))
 
     try:
-        prepared = bake_mod.prepare(bpy.context, armature, options)
-        progress = bake_mod.console_progress(f"scuttle: baking {armature.name}")
-        sim = bake_mod.simulate(prepared, progress)
-        action = bake_mod.write_take(bpy.context, prepared, sim)
+        prepared = bake_mod.prepare_group(bpy.context, group)
+        label = armatures[0].name if len(armatures) == 1 else f"{len(armatures)} creatures"
+        progress = bake_mod.console_progress(f"scuttle: baking {label}")
+        sims = bake_mod.simulate_group(prepared, progress)
+        actions = bake_mod.write_takes(bpy.context, prepared, sims)
     except bake_mod.BakeError as exc:
         raise CliError(str(exc)) from None
-    bpy.context.scene.frame_start = prepared.frame_start
-    bpy.context.scene.frame_end = prepared.frame_end
-    bpy.context.scene.frame_set(prepared.frame_start)
+    bpy.context.scene.frame_start = prepared[0].frame_start
+    bpy.context.scene.frame_end = prepared[0].frame_end
+    bpy.context.scene.frame_set(prepared[0].frame_start)
     if out is not None:
         _save_blend(out)
     if report is not None:
         try:
-            bake_mod.write_report_file(report, prepared, sim, action.name)
+            bake_mod.write_report_file(report, prepared[0], sims[0], actions[0].name)
         except bake_mod.BakeError as exc:
             raise CliError(str(exc)) from None
-    per_frame = 1000.0 * sim.seconds / max(prepared.steps, 1)
+    per_frame = 1000.0 * sims[0].seconds / max(prepared[0].steps, 1)
     where = f" -> {out}" if out else " (not saved: no --out and no .blend opened)"
-    print(f"scuttle: baked '{action.name}': frames {prepared.frame_start}-{prepared.frame_end}, "
+    baked = ", ".join(f"'{a.name}'" for a in actions)
+    print(f"scuttle: baked {baked}: frames {prepared[0].frame_start}-{prepared[0].frame_end}, "
           f"{per_frame:.3f} ms per frame{where}", flush=True)
     return 0
 
@@ -388,7 +425,10 @@ def _bake_take(args, out, report) -> int:
     action = bpy.data.actions.get(args.take)
     if action is None:
         raise CliError(f"no action named '{args.take}' in the file")
-    armature = _find_armature(args.armature or action.get("scuttle_armature"))
+    if args.armature and len(args.armature) > 1:
+        raise CliError("--take regenerates one creature's take: give one --armature")
+    armature = _find_armature(args.armature[0] if args.armature else
+                              action.get("scuttle_armature"))
     try:
         options = bake_mod.options_from_take(action)
         prepared = bake_mod.prepare(bpy.context, armature, options)

@@ -185,11 +185,12 @@ def _heading_of(armature: bpy.types.Object, forward_local: tuple, normal: np.nda
 def prepare(context: bpy.types.Context, armature: bpy.types.Object,
             options: BakeOptions | None = None) -> Prepared:
     """Reads and validates everything and builds the core's world; changes nothing in Blender."""
-    options = options or BakeOptions()
-    try:
-        core = extension.load()
-    except extension.ExtensionMissing as exc:
-        raise BakeError(str(exc)) from None
+    return prepare_group(context, [(armature, options)])[0]
+
+
+def _read_inputs(context: bpy.types.Context, core, armature: bpy.types.Object,
+                 options: BakeOptions) -> dict:
+    # one creature's settings, checked: frames, seed, creature, steering inputs
     if armature is None or armature.type != "ARMATURE":
         raise BakeError("select the creature's armature (the active object is "
                         + (f"'{armature.name}', a {armature.type.lower()})" if armature else "none)"))
@@ -248,10 +249,51 @@ def prepare(context: bpy.types.Context, armature: bpy.types.Object,
     if arrive <= 0:
         arrive = mean_leg / 3.0
 
-    # environment
+    return dict(start=start, end=end, fps=fps, seed=seed, scale=scale, creature=creature,
+                mode=mode, goal_object=goal_object, goal_point=goal_point, curve=curve,
+                speed=speed, mean_leg=mean_leg, arrive=arrive, settings=settings)
+
+
+def prepare_group(context: bpy.types.Context, group: list) -> list[Prepared]:
+    """Prepares several creatures, [(armature, options or None), ...], in one core world (they
+    meet each other and the props); they must share the frame range, fps, substeps and
+    environment. Changes nothing in Blender."""
+    try:
+        core = extension.load()
+    except extension.ExtensionMissing as exc:
+        raise BakeError(str(exc)) from None
+    if not group:
+        raise BakeError("no creature to bake: select armatures with Scuttle settings")
+    group = [(a, o or BakeOptions()) for a, o in group]
+    names = [a.name if a is not None else None for a, _ in group]
+    if len(set(names)) != len(names):
+        raise BakeError(f"armature '{names[0]}' is given twice")
+    inputs = [_read_inputs(context, core, a, o) for a, o in group]
+    first = inputs[0]
+    for (armature, options), i in zip(group[1:], inputs[1:]):
+        for key, what in (("start", "first frame"), ("end", "last frame"), ("fps", "fps")):
+            if i[key] != first[key]:
+                raise BakeError(f"armature '{armature.name}': its {what} {i[key]} differs from "
+                                f"'{group[0][0].name}''s {first[key]}: creatures baked together "
+                                "share the frame range and fps")
+        if options.substeps != group[0][1].substeps:
+            raise BakeError(f"armature '{armature.name}': substeps differ within the group")
+        collection = options.environment if not options.use_environment_setting else (
+            options.environment or armature.scuttle.environment)
+        first_options = group[0][1]
+        first_collection = first_options.environment if not first_options.use_environment_setting \
+            else (first_options.environment or group[0][0].scuttle.environment)
+        if collection != first_collection:
+            raise BakeError(f"armature '{armature.name}': its environment differs from "
+                            f"'{group[0][0].name}''s: creatures baked together share one")
+    # environment: shared; no creature's objects, goals or paths are part of it
+    armature, options = group[0]
+    settings = armature.scuttle
     collection = options.environment if not options.use_environment_setting else (
         options.environment or settings.environment)
-    exclude = {o for o in (goal_object, curve) if o is not None}
+    exclude = {o for i in inputs for o in (i["goal_object"], i["curve"]) if o is not None}
+    for other, _ in group[1:]:
+        exclude |= scene_mod.creature_objects(other)
     candidates, _ = scene_mod.environment_objects(context, armature, collection, exclude)
     prop_objects = [o for o in candidates if props_mod.is_prop(o)]
     try:
@@ -270,7 +312,7 @@ def prepare(context: bpy.types.Context, armature: bpy.types.Object,
         raise BakeError(str(exc)) from None
 
     # the core's world: meshes and props with their materials (from the material table)
-    world = core.World(substeps=int(options.substeps), max_creatures=4,
+    world = core.World(substeps=int(options.substeps), max_creatures=max(4, len(group)),
                        max_props=max(1, len(props)))
     material_ids: dict[str, int] = {}
 
@@ -298,79 +340,87 @@ def prepare(context: bpy.types.Context, armature: bpy.types.Object,
     except core.ScuttleError as exc:
         raise BakeError(f"environment ({env.label}): {exc}") from None
 
-    start_point = options.start if options.start is not None else tuple(
-        armature.matrix_world.translation)
-    near = world.nearest_surface(tuple(float(v) for v in start_point), 1.0e6)
-    if near is None:
-        raise BakeError(f"no surface near the start point {tuple(round(v, 4) for v in start_point)}")
-    normal = np.asarray(near[1], dtype=np.float64)
-    if options.heading is not None:
-        heading = float(options.heading)
-    elif settings.use_heading:
-        heading = math.degrees(settings.heading)
-    else:
-        heading = _heading_of(armature, creature.model.body_frame()["forward"], normal)
-    try:
-        cid = world.add_creature(creature.model, position=tuple(float(v) for v in start_point),
-                                 heading=heading, scale=scale, seed=seed)
-    except core.ScuttleError as exc:
-        raise BakeError(f"placing '{armature.name}': {exc}") from None
-
-    frames = range(int(start) + 1, int(end) + 1)
-    goals = None
-    follower = None
-    steer: dict[str, Any] = {"mode": mode}
-    try:
-        if mode == "GOAL":
-            if goal_object is not None:
-                samples = sample_world_locations(context, goal_object, frames)
-                steer.update(goal_object=goal_object.name, speed=speed, arrive_radius=arrive)
-                if np.all(samples == samples[:1]):
-                    steer["goal"] = [float(v) for v in samples[0]]
-                else:
-                    goals = np.ascontiguousarray(samples, np.float64)
-                world.set_steering(cid, mode="goal", goal=tuple(samples[0]), speed=speed,
-                                   arrive_radius=arrive)
-            else:
-                steer.update(goal=list(goal_point), speed=speed, arrive_radius=arrive)
-                world.set_steering(cid, mode="goal", goal=goal_point, speed=speed,
-                                   arrive_radius=arrive)
-        elif mode == "PATH":
-            pts = path_points(context, curve)
-            try:
-                follower = steering.PathFollower(pts, lookahead=max(2.0 * mean_leg, 4.0 * arrive))
-            except ValueError as exc:
-                raise BakeError(f"path '{curve.name}': {exc}") from None
-            steer.update(path=curve.name, speed=speed, arrive_radius=arrive)
-            first = follower.goal(np.asarray(start_point, dtype=np.float64))
-            world.set_steering(cid, mode="goal", goal=tuple(first), speed=speed,
-                               arrive_radius=arrive if follower.at_end() else 0.0)
-        elif mode == "VELOCITY":
-            cruise = speed if speed > 0 else float(creature.data.get("MaxSpeed", 0.0))
-            direction = steering.heading_direction(tuple(normal), heading)
-            velocity = tuple(float(v) for v in direction * cruise)
-            steer.update(velocity=list(velocity), heading=heading, speed=cruise)
-            world.set_steering(cid, mode="velocity", velocity=velocity)
-        elif mode == "IDLE":
-            world.set_steering(cid, mode="idle")
+    prepared = []
+    for (armature, options), i in zip(group, inputs):
+        settings, creature, scale, seed = i["settings"], i["creature"], i["scale"], i["seed"]
+        start, end, fps, mode = i["start"], i["end"], i["fps"], i["mode"]
+        goal_object, goal_point, curve = i["goal_object"], i["goal_point"], i["curve"]
+        speed, mean_leg, arrive = i["speed"], i["mean_leg"], i["arrive"]
+        start_point = options.start if options.start is not None else tuple(
+            armature.matrix_world.translation)
+        near = world.nearest_surface(tuple(float(v) for v in start_point), 1.0e6)
+        if near is None:
+            raise BakeError(f"no surface near the start point {tuple(round(v, 4) for v in start_point)}")
+        normal = np.asarray(near[1], dtype=np.float64)
+        if options.heading is not None:
+            heading = float(options.heading)
+        elif settings.use_heading:
+            heading = math.degrees(settings.heading)
         else:
-            raise BakeError(f"unknown steering mode '{mode}'")
-    except core.ScuttleError as exc:
-        raise BakeError(f"steering: {exc}") from None
+            heading = _heading_of(armature, creature.model.body_frame()["forward"], normal)
+        try:
+            cid = world.add_creature(creature.model, position=tuple(float(v) for v in start_point),
+                                     heading=heading, scale=scale, seed=seed)
+        except core.ScuttleError as exc:
+            raise BakeError(f"placing '{armature.name}': {exc}") from None
 
-    meta = {
-        "armature": armature.name, "species": creature.data.get("species", "creature"),
-        "seed": seed, "fps": fps, "frame_start": int(start), "frame_end": int(end),
-        "scale": scale, "start": [float(v) for v in start_point], "heading": heading,
-        "environment": env.label, "triangles": env.triangle_count, "steering": steer,
-        "environment_collection": collection.name if collection is not None else None,
-        "leg_detection": creature.model.leg_detection, "substeps": int(options.substeps),
-        "scuttle_version": core.__version__,
-    }
-    meta["props"] = [p.obj.name for p in props]
-    return Prepared(core, armature, creature, env, world, cid, int(start), int(end), fps, seed,
-                    scale, tuple(float(v) for v in start_point), heading, steer, goals, follower,
-                    meta, props)
+        frames = range(int(start) + 1, int(end) + 1)
+        goals = None
+        follower = None
+        steer: dict[str, Any] = {"mode": mode}
+        try:
+            if mode == "GOAL":
+                if goal_object is not None:
+                    samples = sample_world_locations(context, goal_object, frames)
+                    steer.update(goal_object=goal_object.name, speed=speed, arrive_radius=arrive)
+                    if np.all(samples == samples[:1]):
+                        steer["goal"] = [float(v) for v in samples[0]]
+                    else:
+                        goals = np.ascontiguousarray(samples, np.float64)
+                    world.set_steering(cid, mode="goal", goal=tuple(samples[0]), speed=speed,
+                                       arrive_radius=arrive)
+                else:
+                    steer.update(goal=list(goal_point), speed=speed, arrive_radius=arrive)
+                    world.set_steering(cid, mode="goal", goal=goal_point, speed=speed,
+                                       arrive_radius=arrive)
+            elif mode == "PATH":
+                pts = path_points(context, curve)
+                try:
+                    follower = steering.PathFollower(pts, lookahead=max(2.0 * mean_leg, 4.0 * arrive))
+                except ValueError as exc:
+                    raise BakeError(f"path '{curve.name}': {exc}") from None
+                steer.update(path=curve.name, speed=speed, arrive_radius=arrive)
+                first = follower.goal(np.asarray(start_point, dtype=np.float64))
+                world.set_steering(cid, mode="goal", goal=tuple(first), speed=speed,
+                                   arrive_radius=arrive if follower.at_end() else 0.0)
+            elif mode == "VELOCITY":
+                cruise = speed if speed > 0 else float(creature.data.get("MaxSpeed", 0.0))
+                direction = steering.heading_direction(tuple(normal), heading)
+                velocity = tuple(float(v) for v in direction * cruise)
+                steer.update(velocity=list(velocity), heading=heading, speed=cruise)
+                world.set_steering(cid, mode="velocity", velocity=velocity)
+            elif mode == "IDLE":
+                world.set_steering(cid, mode="idle")
+            else:
+                raise BakeError(f"unknown steering mode '{mode}'")
+        except core.ScuttleError as exc:
+            raise BakeError(f"steering of '{armature.name}': {exc}") from None
+
+        meta = {
+            "armature": armature.name, "species": creature.data.get("species", "creature"),
+            "seed": seed, "fps": fps, "frame_start": int(start), "frame_end": int(end),
+            "scale": scale, "start": [float(v) for v in start_point], "heading": heading,
+            "environment": env.label, "triangles": env.triangle_count, "steering": steer,
+            "environment_collection": collection.name if collection is not None else None,
+            "leg_detection": creature.model.leg_detection, "substeps": int(options.substeps),
+            "scuttle_version": core.__version__,
+        }
+        meta["props"] = [p.obj.name for p in props]
+        meta["creatures"] = names
+        prepared.append(Prepared(core, armature, creature, env, world, cid, int(start), int(end),
+                                 fps, seed, scale, tuple(float(v) for v in start_point), heading,
+                                 steer, goals, follower, meta, props))
+    return prepared
 
 
 def options_from_take(action: bpy.types.Action) -> BakeOptions:
@@ -435,56 +485,72 @@ def _steer_along_path(prepared: Prepared) -> None:
 
 def simulate(prepared: Prepared, progress: ProgressFn | None = None, chunk: int = 24) -> Simulation:
     """Steps the core over the frame range in chunks, filling per-frame arrays."""
-    core = prepared.core
-    model = prepared.creature.model
-    count = prepared.steps + 1
-    bones, legs = model.bone_count, model.leg_count
-    outputs = {
-        "root_position": np.zeros((count, 3)), "root_rotation": np.zeros((count, 4)),
-        "bone_rotations": np.zeros((count, bones, 4)),
-        "leg_states": np.zeros((count, legs), dtype=np.int32),
-        "leg_flags": np.zeros((count, legs), dtype=np.int32),
-        "targets": np.zeros((count, legs, 3)), "contacts": np.zeros((count, legs, 3)),
-    }
-    prop_count = len(prepared.props)
+    return simulate_group([prepared], progress, chunk)[0]
+
+
+def simulate_group(group: list[Prepared], progress: ProgressFn | None = None,
+                   chunk: int = 24) -> list[Simulation]:
+    """Steps the shared world of prepare_group once for all its creatures; one Simulation per
+    creature (the props' motion is in every one)."""
+    first = group[0]
+    core, world = first.core, first.world
+    count = first.steps + 1
+    outputs = []
+    for prepared in group:
+        model = prepared.creature.model
+        bones, legs = model.bone_count, model.leg_count
+        outputs.append({
+            "root_position": np.zeros((count, 3)), "root_rotation": np.zeros((count, 4)),
+            "bone_rotations": np.zeros((count, bones, 4)),
+            "leg_states": np.zeros((count, legs), dtype=np.int32),
+            "leg_flags": np.zeros((count, legs), dtype=np.int32),
+            "targets": np.zeros((count, legs, 3)), "contacts": np.zeros((count, legs, 3)),
+        })
+    prop_count = len(first.props)
     props = {"position": np.zeros((count, prop_count, 3)),
              "rotation": np.zeros((count, prop_count, 4))} if prop_count else {}
     for i in range(prop_count):
-        props["position"][0, i], props["rotation"][0, i] = prepared.world.read_prop(i)
+        props["position"][0, i], props["rotation"][0, i] = world.read_prop(i)
     began = time.perf_counter()
-    _read_row(prepared.world, prepared.creature_id, outputs, 0)
-    dt = 1.0 / prepared.fps
-    if prepared.follower is not None:
+    for prepared, out in zip(group, outputs):
+        _read_row(world, prepared.creature_id, out, 0)
+    dt = 1.0 / first.fps
+    if any(p.follower is not None for p in group):
         chunk = min(chunk, 6)
     done = 0
-    while done < prepared.steps:
-        n = min(chunk, prepared.steps - done)
-        views = {k: v[1 + done:1 + done + n] for k, v in outputs.items()}
+    while done < first.steps:
+        n = min(chunk, first.steps - done)
         goals = None
-        if prepared.goals is not None:
-            goals = [None] * prepared.world.creature_count
-            goals[prepared.creature_id] = np.ascontiguousarray(prepared.goals[done:done + n])
-        if prepared.follower is not None:
-            _steer_along_path(prepared)
-        out = [None] * prepared.world.creature_count
-        out[prepared.creature_id] = views
+        views = [None] * world.creature_count
+        for prepared, out in zip(group, outputs):
+            views[prepared.creature_id] = {k: v[1 + done:1 + done + n] for k, v in out.items()}
+            if prepared.goals is not None:
+                goals = goals or [None] * world.creature_count
+                goals[prepared.creature_id] = np.ascontiguousarray(
+                    prepared.goals[done:done + n])
+            if prepared.follower is not None:
+                _steer_along_path(prepared)
         try:
             prop_views = ({k: v[1 + done:1 + done + n] for k, v in props.items()}
                           if prop_count else None)
-            prepared.world.run(n, dt, out, goals, props=prop_views)
+            world.run(n, dt, views, goals, props=prop_views)
         except core.ScuttleError as exc:
-            raise BakeError(f"simulation failed at frame {prepared.frame_start + done + 1}: "
+            raise BakeError(f"simulation failed at frame {first.frame_start + done + 1}: "
                             f"{exc}") from None
         done += n
         if progress is not None:
-            progress(done, prepared.steps)
-    for key in ("root_position", "root_rotation", "bone_rotations"):
-        if not np.all(np.isfinite(outputs[key])):
-            bad = int(np.argmax(~np.isfinite(outputs[key]).reshape(count, -1).all(axis=1)))
-            raise BakeError(f"simulation produced a non-finite {key} at frame "
-                            f"{prepared.frame_start + bad}")
-    frames = np.arange(prepared.frame_start, prepared.frame_end + 1, dtype=np.float64)
-    return Simulation(frames, outputs, time.perf_counter() - began, props)
+            progress(done, first.steps)
+    seconds = time.perf_counter() - began
+    frames = np.arange(first.frame_start, first.frame_end + 1, dtype=np.float64)
+    sims = []
+    for prepared, out in zip(group, outputs):
+        for key in ("root_position", "root_rotation", "bone_rotations"):
+            if not np.all(np.isfinite(out[key])):
+                bad = int(np.argmax(~np.isfinite(out[key]).reshape(count, -1).all(axis=1)))
+                raise BakeError(f"simulation of '{prepared.armature.name}' produced a non-finite "
+                                f"{key} at frame {first.frame_start + bad}")
+        sims.append(Simulation(frames, out, seconds, props))
+    return sims
 
 
 def take_actions(armature: bpy.types.Object) -> list[bpy.types.Action]:
@@ -501,7 +567,8 @@ def next_take_number(armature: bpy.types.Object) -> int:
     return max([takes.next_take_number(names)] + [n + 1 for n in numbers])
 
 
-def write_take(context: bpy.types.Context, prepared: Prepared, sim: Simulation) -> bpy.types.Action:
+def write_take(context: bpy.types.Context, prepared: Prepared, sim: Simulation,
+               write_props: bool = True) -> bpy.types.Action:
     """Writes a new action ``Take N · species · seed S`` and makes it the armature's active one.
 
     An action the armature already had (a take or the animator's own) is kept: it gets a fake
@@ -563,13 +630,21 @@ def write_take(context: bpy.types.Context, prepared: Prepared, sim: Simulation) 
             pose_bone.rotation_mode = "QUATERNION"
     compat.assign_action(armature, action)
     # the props' motion: one action per moved prop, named after the take
-    if prepared.props and sim.props:
+    if write_props and prepared.props and sim.props:
         props_mod.write_takes(prepared.props, name, number, armature.name, sim.frames,
                               sim.props["position"], sim.props["rotation"])
     # keep the settings in step with what was baked
     attributes_to_settings(creature.data, armature.scuttle)
     creature_mod.store_mapping(armature, creature)
     return action
+
+
+def write_takes(context: bpy.types.Context, group: list[Prepared],
+                sims: list[Simulation]) -> list[bpy.types.Action]:
+    """Writes one take per creature of a group bake (each named after its own species and seed);
+    the props' motion is keyed once, named after the first creature's take."""
+    return [write_take(context, prepared, sim, write_props=index == 0)
+            for index, (prepared, sim) in enumerate(zip(group, sims))]
 
 
 def report_dict(prepared: Prepared, sim: Simulation, action_name: str | None) -> dict:

@@ -2,6 +2,7 @@
 bake, presets and leg detection. Each validates its input before touching the file, reports
 errors with ``self.report`` and supports undo. Heavy modules are imported inside ``execute``."""
 
+import dataclasses
 import os
 
 import bpy
@@ -29,6 +30,26 @@ def _resolve_armature(context: bpy.types.Context, name: str):
     if obj.type != "ARMATURE":
         raise ValueError(f"'{obj.name}' is a {obj.type.lower()}, not an armature")
     return obj
+
+
+def has_settings(obj: bpy.types.Object) -> bool:
+    """Whether obj is an armature with Scuttle settings: imported by Scuttle or with a leg
+    mapping."""
+    return (obj is not None and obj.type == "ARMATURE"
+            and ("scuttle_rig" in obj or len(obj.scuttle.legs) > 0))
+
+
+def _resolve_group(context: bpy.types.Context, names: str, name: str) -> list:
+    # the armatures named (comma-separated), else the named or active one, else (when several
+    # are selected) every selected armature with Scuttle settings, in name order
+    if names.strip():
+        return [_resolve_armature(context, n.strip()) for n in names.split(",") if n.strip()]
+    if not name:
+        selected = sorted((o for o in context.selected_objects if has_settings(o)),
+                          key=lambda o: o.name)
+        if len(selected) > 1:
+            return selected
+    return [_resolve_armature(context, name)]
 
 
 def _fail(op: bpy.types.Operator, message: str) -> set:
@@ -174,7 +195,10 @@ class SCUTTLE_OT_bake(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     armature: StringProperty(name="Armature", description="Creature armature (empty: the active "
-                             "object)")
+                             "object, or every selected armature with Scuttle settings when "
+                             "several are selected)")
+    armatures: StringProperty(name="Armatures", description="Comma-separated armatures baked "
+                              "together in one world (they meet each other), one take each")
     preset: StringProperty(name="Preset", description="Preset name or path to bake with instead "
                            "of the armature's attributes (they are updated to it)")
     goal: StringProperty(name="Goal", description="Goal object name or X,Y,Z point, overriding "
@@ -200,9 +224,12 @@ class SCUTTLE_OT_bake(bpy.types.Operator):
         from . import bake as bake_mod
 
         try:
-            obj = _resolve_armature(context, self.armature)
+            group = _resolve_group(context, self.armatures, self.armature)
+            obj = group[0]
             options = bake_mod.BakeOptions()
             if self.take:
+                if len(group) > 1:
+                    raise ValueError("a take is regenerated for one armature: give --armature")
                 action = bpy.data.actions.get(self.take)
                 if action is None:
                     raise ValueError(f"no action named '{self.take}'")
@@ -228,22 +255,26 @@ class SCUTTLE_OT_bake(bpy.types.Operator):
                 if not os.path.isdir(directory):
                     raise ValueError(f"cannot write report {self.report_path}: directory "
                                      f"{directory} does not exist")
-            prepared = bake_mod.prepare(context, obj, options)
+            # every creature of a group gets the same overrides; the rest is its own settings
+            group_prepared = bake_mod.prepare_group(
+                context, [(a, dataclasses.replace(options)) for a in group])
         except (ValueError, presets.PresetError) as exc:
             return _fail(self, str(exc))
 
+        label = obj.name if len(group) == 1 else f"{len(group)} creatures"
         if bpy.app.background:
-            progress, finish = bake_mod.console_progress(f"Scuttle bake {obj.name}"), None
+            progress, finish = bake_mod.console_progress(f"Scuttle bake {label}"), None
         else:
             progress, finish = bake_mod.window_progress(context)
         try:
-            sim = bake_mod.simulate(prepared, progress)
+            sims = bake_mod.simulate_group(group_prepared, progress)
         except bake_mod.BakeError as exc:
             return _fail(self, str(exc))
         finally:
             if finish is not None:
                 finish()
-        action = bake_mod.write_take(context, prepared, sim)
+        actions = bake_mod.write_takes(context, group_prepared, sims)
+        prepared, sim, action = group_prepared[0], sims[0], actions[0]
         if self.report_path:
             try:
                 bake_mod.write_report_file(bpy.path.abspath(self.report_path), prepared, sim,
@@ -251,7 +282,8 @@ class SCUTTLE_OT_bake(bpy.types.Operator):
             except bake_mod.BakeError as exc:
                 self.report({"WARNING"}, str(exc))
         per_frame = 1000.0 * sim.seconds / max(prepared.steps, 1)
-        self.report({"INFO"}, f"baked '{action.name}': {prepared.steps + 1} frames "
+        names = ", ".join(f"'{a.name}'" for a in actions)
+        self.report({"INFO"}, f"baked {names}: {prepared.steps + 1} frames "
                               f"({per_frame:.2f} ms per frame)")
         return {"FINISHED"}
 
