@@ -64,8 +64,7 @@ def _parser() -> argparse.ArgumentParser:
                       "--rig ones)")
     bake.add_argument("--preset", help="attributes preset: NAME (presets/ or your folder) or PATH")
     bake.add_argument("--scene", help="built-in scene when no .blend is opened: flat, stairs, "
-                      "stairs_down, wall, box_room, table, pole, torus_knot, rubble, pile, glass, "
-                      "sand")
+                      "stairs_down, wall, box_room, table, pole, torus_knot, rubble")
     bake.add_argument("--environment", help="collection whose meshes are walked on")
     bake.add_argument("--start", action="append", help="X,Y,Z near which the creature starts "
                       "standing (with several creatures: once for all or once for each, in order)")
