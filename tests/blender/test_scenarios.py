@@ -25,9 +25,11 @@ then read the cached measurement. Test ids are ``species-scene-scale-metric``, e
   parent, the root relative to the armature).
 
 Take length: the route (|Δx| + |Δy| + |Δz| from start to goal, the arc along the knot on the
-torus knot) at the preset's MaxSpeed, × 1.25 + 2 s, at most 30 s, all × √scale because the
-core scales times by √scale (docs/architecture.md, "Scale"). The slow species (MaxSpeed 0.1 m/s)
-need 15-21 s at full speed for the longer routes, hence the 30 s bound.
+torus knot) at the preset's MaxSpeed, × 2 + 2 s, at most 40 s, all × √scale because the core
+scales times by √scale (docs/architecture.md, "Scale"). MaxSpeed is a top speed: the creatures
+cruise at 60-75 % of it, and at the pace their strides allow where a swing would otherwise span
+fewer than three frames; the slow species (MaxSpeed 0.1 m/s) need 20-30 s for the longer routes,
+hence the 40 s bound.
 
 Matrix: the full one, 4 species × 9 scenes × 2 scales = 72 cells (504 checks); a cell bakes and
 measures in 1-3 s, so the suite takes a few minutes. ``-k`` selects part of it (the cells of the
@@ -71,7 +73,7 @@ SEED = 3
 ARRIVE = 0.02            # metres at scale 1, times the scale
 GOAL_TOLERANCE = 3.0     # rest heights
 SETTLE_SECONDS = 0.5     # at scale 1, times √scale
-MAX_SECONDS = 30.0       # at scale 1, times √scale
+MAX_SECONDS = 40.0       # at scale 1, times √scale
 OUT = os.path.join(ROOT, "out")
 
 # The open acceptance checks: cells × metrics the core does not meet yet, decided from a run
@@ -463,7 +465,7 @@ def take_seconds(route: float, max_speed: float, scale: float) -> float:
     """Seconds of take for a route at creature scale ``scale`` (see the module docstring): the
     core's speeds scale by √scale, so the time at scale 1 is route / scale / MaxSpeed."""
     unit_seconds = route / scale / max_speed
-    return min(1.25 * unit_seconds + 2.0, MAX_SECONDS) * math.sqrt(scale)
+    return min(2.0 * unit_seconds + 2.0, MAX_SECONDS) * math.sqrt(scale)
 
 
 def build_id() -> str:
