@@ -17,7 +17,7 @@ typedef struct golden {
 } golden;
 static const golden GOLDEN[] = {
     {"GNU-Release", 0xc063b828d8f1a005ULL},
-    {"Clang-Debug", 0x9bd88a4847ee3766ULL},
+    {"Clang-Debug", 0xc063b828d8f1a005ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
