@@ -21,14 +21,113 @@ class MeshData:
     name: str
     positions: np.ndarray
     triangles: np.ndarray
+    material: str | None = None  # a name of presets/materials/materials.json; None: default
+
+
+# the prop shapes of the core (props.h) that the built-in scenes use
+PROP_SHAPES = ("box", "sphere", "cylinder", "capsule", "convex")
+
+
+@dataclass
+class PropData:
+    """One rigid prop: shape and size as ``World.add_prop`` takes them (box: full extents;
+    sphere: radius in x; cylinder and capsule: radius in x, length along local z in z; convex:
+    the hull's vertices and triangles in the prop's frame), mass in kg, a material name and the
+    initial pose (the frame's origin and a wxyz rotation, world)."""
+
+    name: str
+    shape: str
+    size: tuple[float, float, float]
+    mass: float
+    material: str | None
+    position: tuple[float, float, float]
+    rotation: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
+    dynamic: bool = True
+    positions: np.ndarray | None = None
+    triangles: np.ndarray | None = None
+    label: str = ""  # what the scene means it to be ("light", "heavy", ...)
+
+    def local_mesh(self, sides: int = 16) -> MeshData:
+        """The prop's surface in its own frame (closed, faces outward): the triangles a Blender
+        object or a renderer shows, whose bounds give back ``size``."""
+        if self.shape == "box":
+            h = np.asarray(self.size, dtype=np.float64) / 2
+            return box(self.name, tuple(-h), tuple(h))
+        if self.shape == "convex":
+            return MeshData(self.name, np.asarray(self.positions, dtype=np.float64),
+                            np.asarray(self.triangles, dtype=np.int32))
+        radius, length = float(self.size[0]), float(self.size[2])
+        if self.shape == "cylinder":
+            ring = [(radius, -length / 2), (radius, length / 2)]
+        else:  # sphere and capsule: rings of a half circle (a capsule's split at its middle)
+            half = 0.0 if self.shape == "sphere" else length / 2
+            angles = np.linspace(-np.pi / 2, np.pi / 2, sides // 2 + 1)[1:-1]
+            ring = [(radius * np.cos(a), radius * np.sin(a) + (half if a > 0 else -half))
+                    for a in angles]
+            if self.shape == "capsule" and sides // 2 % 2 == 0:
+                k = len(ring) // 2  # a ring at the equator: split it into both ends of the tube
+                ring = ring[:k] + [(radius, -half), (radius, half)] + ring[k + 1:]
+            ring = [(0.0, -radius - half)] + ring + [(0.0, radius + half)]
+        return _revolve(self.name, ring, sides)
+
+    def world_mesh(self) -> MeshData:
+        """The prop's surface in world space at its initial pose."""
+        local = self.local_mesh()
+        points = local.positions @ quat_matrix(self.rotation).T + np.asarray(self.position)
+        return MeshData(self.name, points, local.triangles, self.material)
+
+
+def quat_matrix(q: tuple[float, float, float, float]) -> np.ndarray:
+    """The rotation matrix of a unit quaternion (w, x, y, z)."""
+    w, x, y, z = (float(v) for v in q)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def _revolve(name: str, profile: list[tuple[float, float]], sides: int) -> MeshData:
+    """A closed solid of revolution about z from a profile of (radius, z) from bottom to top; a
+    zero radius at either end is a pole, a non-zero one a flat cap."""
+    angles = np.linspace(0.0, 2 * np.pi, sides, endpoint=False)
+    positions: list[tuple[float, float, float]] = []
+    rings: list[list[int] | int] = []
+    for r, z in profile:
+        if r == 0.0:
+            positions.append((0.0, 0.0, z))
+            rings.append(len(positions) - 1)
+        else:
+            start = len(positions)
+            positions.extend((r * np.cos(a), r * np.sin(a), z) for a in angles)
+            rings.append(list(range(start, start + sides)))
+    tris: list[tuple[int, int, int]] = []
+    if isinstance(rings[0], list):  # flat bottom cap, facing down
+        centre = len(positions)
+        positions.append((0.0, 0.0, profile[0][1]))
+        rings.insert(0, centre)
+    if isinstance(rings[-1], list):  # flat top cap, facing up
+        positions.append((0.0, 0.0, profile[-1][1]))
+        rings.append(len(positions) - 1)
+    for lo, hi in zip(rings[:-1], rings[1:]):
+        for k in range(sides):
+            m = (k + 1) % sides
+            if isinstance(lo, int):
+                tris.append((lo, hi[m], hi[k]))
+            elif isinstance(hi, int):
+                tris.append((lo[k], lo[m], hi))
+            else:
+                _quad(tris, lo[k], lo[m], hi[m], hi[k])
+    return MeshData(name, np.array(positions, dtype=np.float64), np.array(tris, dtype=np.int32))
 
 
 @dataclass
 class SceneGeometry:
-    """A built-in scene: its meshes and a suggested start, heading (degrees) and goal."""
+    """A built-in scene: its meshes, its props and a suggested start, heading (degrees) and goal;
+    ``points`` names further starts and goals of the scene (such as the top of each pane)."""
 
     name: str
     meshes: list[MeshData] = field(default_factory=list)
+    props: list[PropData] = field(default_factory=list)
+    points: dict[str, tuple[float, float, float]] = field(default_factory=dict)
     start: tuple[float, float, float] = (0.0, 0.0, 0.0)
     heading: float = 0.0
     goal: tuple[float, float, float] = (1.5, 0.0, 0.0)
@@ -313,9 +412,228 @@ def stairs_down_scene() -> SceneGeometry:
     return geometry
 
 
+# the pile (paper Fig. 9): a heap of props on 5 cm cells that a tarantula (legs 5-6 cm) climbs
+PILE_CELL = 0.05
+PILE_CELLS = (6, 4)            # along x, along y
+PILE_X0 = 0.12                 # the near edge of the heap's first cells
+PILE_GOAL_X = 0.62             # the goal on the far side
+PILE_LIGHT_MASS = 0.003        # kg, 3 g: about a sixth of the tarantula (20 g)
+PILE_HEAVY_MASS = 0.4          # kg, 400 g: 20 tarantulas
+PILE_LIGHT_MATERIAL = "Wood"   # light props: balsa-like wooden blocks and dowels
+PILE_HEAVY_MATERIAL = "Stone"  # heavy props: stones
+
+
+def _yaw(angle: float) -> tuple[float, float, float, float]:
+    return (float(np.cos(angle / 2)), 0.0, 0.0, float(np.sin(angle / 2)))
+
+
+def _convex_hull_2d(points: np.ndarray) -> np.ndarray:
+    """The corners of the convex hull of 2D points, counter-clockwise (monotone chain)."""
+    pts = sorted(map(tuple, points))
+
+    def half(seq):
+        out: list = []
+        for p in seq:
+            while len(out) >= 2 and ((out[-1][0] - out[-2][0]) * (p[1] - out[-2][1])
+                                     - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0])) <= 0:
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = half(pts), half(reversed(pts))
+    return np.array(lower[:-1] + upper[:-1], dtype=np.float64)
+
+
+def rock(name: str, rng: np.random.Generator, radius: float, height: float,
+         corners: int = 7, taper: float = 0.7) -> tuple[np.ndarray, np.ndarray]:
+    """A convex rock: a flat-bottomed frustum over a jittered polygon (the convex hull of
+    ``corners`` points at radius 0.75..1 x radius), its top the base scaled by ``taper`` at
+    ``height``. Returns hull vertices and outward triangles in a frame whose origin is the middle
+    of the base (z = 0 on the ground it rests on)."""
+    angles = np.linspace(0, 2 * np.pi, corners, endpoint=False) + rng.uniform(-0.3, 0.3, corners)
+    radii = radius * rng.uniform(0.75, 1.0, corners)
+    base = _convex_hull_2d(np.stack([radii * np.cos(angles), radii * np.sin(angles)], 1))
+    n = len(base)
+    positions = np.concatenate([np.column_stack([base, np.zeros(n)]),
+                                np.column_stack([taper * base, np.full(n, height)])])
+    tris: list[tuple[int, int, int]] = []
+    for k in range(n):
+        m = (k + 1) % n
+        _quad(tris, k, m, n + m, n + k)
+    for k in range(1, n - 1):
+        tris.append((0, k + 1, k))            # base, facing down
+        tris.append((n, n + k, n + k + 1))    # top, facing up
+    return positions, np.array(tris, dtype=np.int32)
+
+
+def _footprint(prop: PropData) -> tuple[float, float, float, float]:
+    """(radius of the circle about the axis that holds the prop's outline, radius of the circle
+    that its flat top holds, bottom and top heights relative to its origin)."""
+    if prop.shape == "box":
+        sx, sy, sz = prop.size
+        return float(np.hypot(sx, sy)) / 2, min(sx, sy) / 2, -sz / 2, sz / 2
+    if prop.shape == "cylinder":
+        r, _, length = prop.size
+        return r, r * float(np.cos(np.pi / 16)), -length / 2, length / 2
+    # a rock: origin at the base; the top's inscribed circle is its nearest edge
+    pts = prop.positions
+    top = pts[pts[:, 2] > 0][:, :2]
+    edges = np.roll(top, -1, axis=0) - top
+    dist = np.abs(np.cross(edges, -top)) / np.linalg.norm(edges, axis=1)
+    return float(np.linalg.norm(pts[:, :2], axis=1).max()), float(dist.min()), 0.0, \
+        float(pts[:, 2].max())
+
+
+def _pile_prop(name: str, kind: str, rng: np.random.Generator, reach: float, height: float,
+               heavy: bool) -> PropData:
+    # a prop of the given kind whose outline fits a circle of radius reach, centred on its axis
+    mass = PILE_HEAVY_MASS if heavy else PILE_LIGHT_MASS
+    material = PILE_HEAVY_MATERIAL if heavy else PILE_LIGHT_MATERIAL
+    label = "heavy" if heavy else "light"
+    if kind == "box":
+        aspect = rng.uniform(0.6, 1.0)
+        a = 2 * reach / np.hypot(1.0, aspect)
+        return PropData(name, "box", (float(a), float(a * aspect), float(height)), mass, material,
+                        (0.0, 0.0, 0.0), label=label)
+    if kind == "cylinder":
+        return PropData(name, "cylinder", (float(reach), 0.0, float(height)), mass, material,
+                        (0.0, 0.0, 0.0), label=label)
+    positions, triangles = rock(name, rng, reach, height, corners=5)
+    return PropData(name, "convex", (0.0, 0.0, 0.0), mass, material, (0.0, 0.0, 0.0),
+                    positions=positions, triangles=triangles, label=label)
+
+
+def pile_props(seed: int = 9) -> list[PropData]:
+    """The pile's props by a deterministic stacking layout, each at rest where it is put.
+
+    Layer 0 stands on the ground, one prop a 5 cm cell (its outline within 2 cm of the cell's
+    middle, so that neighbours never touch); layer 1 sits centred on the eight middle props of
+    layer 0 and layer 2 on six of layer 1, each on its support's flat top and no wider than it.
+    Rocks (convex hulls) are heavy stones on the ground of the two outer rows and carry nothing:
+    ODE's convex-box and convex-convex contacts are unstable, so a rock only ever touches the
+    ground. A prop that carries another is heavy (400 g stone); of the other boxes and
+    cylinders, the top layer and every other one in order are light (3 g wood)."""
+    rng = np.random.default_rng(seed)
+    nx, ny = PILE_CELLS
+    props: list[PropData] = []
+    layers: dict[tuple[int, int], list[PropData]] = {}
+    carries = {(i, j) for i in range(1, nx - 1) for j in range(1, ny - 1)}
+    high = {(i, j) for i in range(2, nx - 2) for j in range(1, ny - 1)} | \
+        {(1, 1), (nx - 2, ny - 2)}
+    count = 0
+    for layer, cells, heights, reach in ((0, [(i, j) for i in range(nx) for j in range(ny)],
+                                          (0.012, 0.022), 0.02),
+                                         (1, sorted(carries), (0.008, 0.014), 0.016),
+                                         (2, sorted(high), (0.006, 0.01), 0.012)):
+        for i, j in cells:
+            outer = layer == 0 and j in (0, ny - 1)
+            if outer and i % 2 == 0:
+                kind = "rock"
+            else:
+                kind = ("box", "cylinder")[int(rng.integers(0, 2))]
+            below = layers.get((i, j), [])
+            carrying = (layer == 0 and (i, j) in carries) or (layer == 1 and (i, j) in high)
+            heavy = carrying or kind == "rock" or (layer < 2 and count % 2 == 1)
+            if below:
+                limit, _, _, _ = _footprint(below[-1])
+                r = min(reach, limit) * rng.uniform(0.75, 1.0)
+            else:
+                r = reach * rng.uniform(0.8, 1.0)
+            prop = _pile_prop(f"Pile{count:02d}", kind, rng, r, rng.uniform(*heights), heavy)
+            _, _, bottom, _ = _footprint(prop)
+            if below:
+                _, _, _, top = _footprint(below[-1])
+                floor = below[-1].position[2] + top
+            else:
+                floor = 0.0
+            centre = (PILE_X0 + (i + 0.5) * PILE_CELL, (j - ny / 2 + 0.5) * PILE_CELL)
+            prop.position = (float(centre[0]), float(centre[1]), float(floor - bottom))
+            prop.rotation = _yaw(float(rng.uniform(0, 2 * np.pi)))
+            layers.setdefault((i, j), []).append(prop)
+            props.append(prop)
+            count += 1
+    return props
+
+
+def pile_scene(seed: int = 9) -> SceneGeometry:
+    """A heap of 38 rigid props (boxes, upright cylinders and convex rocks, light 3 g wood and
+    heavy 400 g stone; see pile_props) on the ground, 30 cm deep along +X and 20 cm wide and up
+    to about 4 cm high; the tarantula starts before it and its goal is on the far side (paper Fig. 9)."""
+    ground = grid("Ground", 3.0, 3.0, 6, 6)
+    props = pile_props(seed)
+    return SceneGeometry("pile", [ground], props=props, start=(0.0, 0.0, 0.0), heading=0.0,
+                         goal=(PILE_GOAL_X, 0.0, 0.0),
+                         description=f"a heap of {len(props)} rigid props to climb over")
+
+
+# the panes (the core's test_material_glass_slip / test_material_wood_climb): 20 cm slopes
+PANE_SLOPE = 70.0
+PANE_LENGTH = 0.2
+PANE_WIDTH = 0.2
+PANE_X0 = 0.03
+PANE_GAP = 0.1
+
+
+def wedge(name: str, x0: float, y_lo: float, y_hi: float, slope_deg: float, length: float,
+          material: str | None = None) -> MeshData:
+    """A closed solid wedge on the ground: its slope rises along +X from x0 at slope_deg over
+    length, with a vertical back face; faces outward."""
+    a = np.radians(slope_deg)
+    x1, z1 = x0 + length * np.cos(a), length * np.sin(a)
+    p = np.array([[x0, y_lo, 0], [x1, y_lo, 0], [x1, y_lo, z1],
+                  [x0, y_hi, 0], [x1, y_hi, 0], [x1, y_hi, z1]], dtype=np.float64)
+    tris: list[tuple[int, int, int]] = [(0, 1, 2), (3, 5, 4)]
+    _quad(tris, 0, 2, 5, 3)  # the slope, facing -X and up
+    _quad(tris, 1, 4, 5, 2)  # the back, facing +X
+    _quad(tris, 0, 3, 4, 1)  # the bottom, facing down
+    return MeshData(name, p, np.array(tris, dtype=np.int32), material)
+
+
+def pane_point(x0: float, y: float, slope_deg: float, along: float) -> tuple[float, float, float]:
+    """The point ``along`` metres up a pane's slope from its foot at x0."""
+    a = np.radians(slope_deg)
+    return (float(x0 + along * np.cos(a)), float(y), float(along * np.sin(a)))
+
+
+def glass_scene() -> SceneGeometry:
+    """Two 70 degree panes 20 cm long side by side on the ground: glass (its slip angle 30
+    degrees) on the right (-Y) and rough wood on the left (+Y); a start 6 cm before the foot of
+    each and a goal near the top of each (80 % up, as in the core's tests)."""
+    ground = grid("Ground", 2.0, 2.0, 4, 4)
+    y_glass = -(PANE_GAP + PANE_WIDTH) / 2
+    y_wood = (PANE_GAP + PANE_WIDTH) / 2
+    glass = wedge("GlassPane", PANE_X0, y_glass - PANE_WIDTH / 2, y_glass + PANE_WIDTH / 2,
+                  PANE_SLOPE, PANE_LENGTH, "Glass")
+    wood = wedge("WoodPane", PANE_X0, y_wood - PANE_WIDTH / 2, y_wood + PANE_WIDTH / 2,
+                 PANE_SLOPE, PANE_LENGTH, "Wood")
+    points = {"glass_start": (PANE_X0 - 0.06, y_glass, 0.0),
+              "glass_goal": pane_point(PANE_X0, y_glass, PANE_SLOPE, 0.8 * PANE_LENGTH),
+              "wood_start": (PANE_X0 - 0.06, y_wood, 0.0),
+              "wood_goal": pane_point(PANE_X0, y_wood, PANE_SLOPE, 0.8 * PANE_LENGTH)}
+    return SceneGeometry("glass", [ground, glass, wood], points=points,
+                         start=points["glass_start"], goal=points["glass_goal"],
+                         description=f"{PANE_SLOPE:.0f} deg glass pane beside a wooden one")
+
+
+SAND_X0 = 0.2  # where the wooden deck ends and the sand begins
+
+
+def sand_scene() -> SceneGeometry:
+    """A wooden deck (x < 0.2 m) and then sand 2 m across; the creature starts on the deck and
+    its goal is 1.2 m ahead on the sand."""
+    deck = grid("Deck", 0.7, 2.0, 2, 4, center=(SAND_X0 - 0.35, 0.0, 0.0))
+    deck.material = "Wood"
+    sand = grid("Sand", 2.0, 2.0, 8, 8, center=(SAND_X0 + 1.0, 0.0, 0.0))
+    sand.material = "Sand"
+    return SceneGeometry("sand", [deck, sand], start=(0.0, 0.0, 0.0), heading=0.0,
+                         goal=(1.2, 0.0, 0.0), points={"sand_start": (0.5, 0.0, 0.0)},
+                         description="a wooden deck, then sand")
+
+
 SCENES = {"flat": flat_scene, "stairs": stairs_scene, "stairs_down": stairs_down_scene,
           "wall": wall_scene, "box_room": box_room_scene, "table": table_scene,
-          "pole": pole_scene, "torus_knot": torus_knot_scene, "rubble": rubble_scene}
+          "pole": pole_scene, "torus_knot": torus_knot_scene, "rubble": rubble_scene,
+          "pile": pile_scene, "glass": glass_scene, "sand": sand_scene}
 
 
 def scene(name: str) -> SceneGeometry:
