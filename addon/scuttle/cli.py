@@ -64,7 +64,7 @@ def _parser() -> argparse.ArgumentParser:
                       "--rig ones)")
     bake.add_argument("--preset", help="attributes preset: NAME (presets/ or your folder) or PATH")
     bake.add_argument("--scene", help="built-in scene when no .blend is opened: flat, stairs, "
-                      "stairs_down, wall, box_room, table, pole, torus_knot, rubble")
+                      "stairs_down, wall, box_room, table, pole, torus_knot, rubble, pile, glass, sand")
     bake.add_argument("--environment", help="collection whose meshes are walked on")
     bake.add_argument("--start", action="append", help="X,Y,Z near which the creature starts "
                       "standing (with several creatures: once for all or once for each, in order)")
@@ -192,7 +192,7 @@ def _clear_startup_scene() -> None:
 def _build_scene(name: str):
     import bpy
 
-    from scuttle.blender.scene import add_mesh_object
+    from scuttle.blender.scene import build_geometry
     from scuttle.io import scenes
 
     try:
@@ -201,8 +201,7 @@ def _build_scene(name: str):
         raise CliError(str(exc)) from None
     collection = bpy.data.collections.new("Scuttle Environment")
     bpy.context.scene.collection.children.link(collection)
-    for mesh in geometry.meshes:
-        add_mesh_object(bpy.context, mesh, collection)
+    build_geometry(bpy.context, geometry, collection)
     bpy.context.scene["scuttle_scene"] = name
     return geometry, collection
 

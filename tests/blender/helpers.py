@@ -9,12 +9,14 @@ from conftest import rig_path
 
 
 def build_scene(name: str, scale: float = 1.0):
-    """Adds a built-in scene's meshes to a new collection 'Environment'; returns (geometry,
-    collection). A scale other than 1 scales the geometry, start and goal about the origin."""
-    from scuttle.blender.scene import add_mesh_object
+    """Adds a built-in scene's meshes and props (rigid bodies, materials named after their
+    physical materials) to a new collection 'Environment'; returns (geometry, collection). A scale other than 1 scales the geometry, start and goal about the origin."""
+    from scuttle.blender.scene import build_geometry
     from scuttle.io import scenes
 
     geometry = scenes.scene(name)
+    if scale != 1.0 and geometry.props:
+        raise ValueError(f"scene '{name}' has props: build it at scale 1")
     if scale != 1.0:
         for mesh in geometry.meshes:
             mesh.positions = mesh.positions * scale
@@ -22,8 +24,7 @@ def build_scene(name: str, scale: float = 1.0):
         geometry.goal = tuple(float(v) * scale for v in geometry.goal)
     collection = bpy.data.collections.new("Environment")
     bpy.context.scene.collection.children.link(collection)
-    for mesh in geometry.meshes:
-        add_mesh_object(bpy.context, mesh, collection)
+    build_geometry(bpy.context, geometry, collection)
     return geometry, collection
 
 

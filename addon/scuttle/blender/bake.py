@@ -21,7 +21,8 @@ from ..io import extension, presets, rig, steering, takes
 from ..io import materials as materials_mod
 from ..io.report import build_report, write_report
 from . import armature as arm
-from . import compat, creature as creature_mod, keyframes, props as props_mod, scene as scene_mod
+from . import compat, creature as creature_mod, dust as dust_mod, keyframes, props as props_mod
+from . import scene as scene_mod
 from .properties import attributes_to_settings
 
 ProgressFn = Callable[[int, int], None]
@@ -91,6 +92,8 @@ class Simulation:
     outputs: dict
     seconds: float
     props: dict = field(default_factory=dict)  # "position" (F, P, 3), "rotation" (F, P, 4)
+    # dusty foot strikes: rows (row of the frame, creature, leg, x, y, z, speed, amount)
+    strikes: np.ndarray = field(default_factory=lambda: np.zeros((0, 8)))
 
 
 def _is_static(obj: bpy.types.Object) -> bool:
@@ -517,6 +520,9 @@ def simulate_group(group: list[Prepared], progress: ProgressFn | None = None,
     dt = 1.0 / first.fps
     if any(p.follower is not None for p in group):
         chunk = min(chunk, 6)
+    # a foot strikes at most once a frame; twice that is room to spare
+    legs_total = sum(p.creature.model.leg_count for p in group)
+    strike_rows = []
     done = 0
     while done < first.steps:
         n = min(chunk, first.steps - done)
@@ -533,7 +539,11 @@ def simulate_group(group: list[Prepared], progress: ProgressFn | None = None,
         try:
             prop_views = ({k: v[1 + done:1 + done + n] for k, v in props.items()}
                           if prop_count else None)
-            world.run(n, dt, views, goals, props=prop_views)
+            strikes = np.zeros((2 * n * legs_total + 16, 8))
+            rows = world.run(n, dt, views, goals, props=prop_views, strikes=strikes)
+            strikes = strikes[:rows].copy()
+            strikes[:, 0] += 1 + done  # the chunk's frame -> the row of the whole take
+            strike_rows.append(strikes)
         except core.ScuttleError as exc:
             raise BakeError(f"simulation failed at frame {first.frame_start + done + 1}: "
                             f"{exc}") from None
@@ -549,7 +559,8 @@ def simulate_group(group: list[Prepared], progress: ProgressFn | None = None,
                 bad = int(np.argmax(~np.isfinite(out[key]).reshape(count, -1).all(axis=1)))
                 raise BakeError(f"simulation of '{prepared.armature.name}' produced a non-finite "
                                 f"{key} at frame {first.frame_start + bad}")
-        sims.append(Simulation(frames, out, seconds, props))
+        sims.append(Simulation(frames, out, seconds, props,
+                               np.concatenate(strike_rows) if strike_rows else np.zeros((0, 8))))
     return sims
 
 
@@ -633,6 +644,10 @@ def write_take(context: bpy.types.Context, prepared: Prepared, sim: Simulation,
     if write_props and prepared.props and sim.props:
         props_mod.write_takes(prepared.props, name, number, armature.name, sim.frames,
                               sim.props["position"], sim.props["rotation"])
+    # the dust kicked up on dusty materials: one animated point cloud per bake
+    if write_props and len(sim.strikes):
+        dust_mod.write_dust(context, name, number, armature.name, prepared.frame_start,
+                            sim.strikes)
     # keep the settings in step with what was baked
     attributes_to_settings(creature.data, armature.scuttle)
     creature_mod.store_mapping(armature, creature)

@@ -117,3 +117,68 @@ def add_mesh_object(context: bpy.types.Context, mesh: MeshData,
     obj = bpy.data.objects.new(mesh.name, data)
     collection.objects.link(obj)
     return obj
+
+
+# viewport colours of the physical materials the built-in scenes use
+MATERIAL_COLOURS = {"glass": (0.6, 0.8, 0.9, 0.3), "wood": (0.55, 0.35, 0.18, 1.0),
+                    "stone": (0.4, 0.4, 0.42, 1.0), "sand": (0.86, 0.76, 0.5, 1.0)}
+# the scene's prop shapes -> Blender's rigid-body collision shapes
+COLLISION_SHAPES = {"box": "BOX", "sphere": "SPHERE", "cylinder": "CYLINDER",
+                    "capsule": "CAPSULE", "convex": "CONVEX_HULL"}
+
+
+def physical_material(name: str) -> bpy.types.Material:
+    """The Blender material named after a physical material (the bake maps it by its name),
+    created on first use."""
+    found = bpy.data.materials.get(name)
+    if found is None:
+        found = bpy.data.materials.new(name)
+        found.diffuse_color = MATERIAL_COLOURS.get(name.lower(), (0.8, 0.8, 0.8, 1.0))
+    return found
+
+
+def add_prop_object(context: bpy.types.Context, prop,
+                    collection: bpy.types.Collection) -> bpy.types.Object:
+    """Creates a rigid-body object for a scene prop (io.scenes.PropData): its mesh in its own
+    frame, its pose, collision shape, mass and the Blender material named after its material."""
+    local = prop.local_mesh()
+    data = bpy.data.meshes.new(prop.name)
+    data.from_pydata(local.positions.tolist(), [], local.triangles.tolist())
+    data.update(calc_edges=True)
+    obj = bpy.data.objects.new(prop.name, data)
+    collection.objects.link(obj)
+    obj.rotation_mode = "QUATERNION"
+    obj.location = prop.position
+    obj.rotation_quaternion = prop.rotation
+    if prop.material:
+        data.materials.append(physical_material(prop.material))
+    if prop.label:
+        obj["scuttle_label"] = prop.label
+    view_layer = context.view_layer
+    previous = view_layer.objects.active
+    view_layer.objects.active = obj
+    try:
+        with context.temp_override(object=obj, active_object=obj, selected_objects=[obj]):
+            bpy.ops.rigidbody.object_add(type="ACTIVE" if prop.dynamic else "PASSIVE")
+    finally:
+        view_layer.objects.active = previous
+    obj.rigid_body.collision_shape = COLLISION_SHAPES[prop.shape]
+    obj.rigid_body.mass = prop.mass
+    return obj
+
+
+def build_geometry(context: bpy.types.Context, geometry,
+                   collection: bpy.types.Collection) -> list[bpy.types.Object]:
+    """Creates a built-in scene (io.scenes.SceneGeometry) in collection, which must be linked
+    to the scene: a mesh object per static mesh and a rigid-body object per prop, each with the
+    Blender material named after its physical material. Returns the new objects."""
+    objects = []
+    for mesh in geometry.meshes:
+        obj = add_mesh_object(context, mesh, collection)
+        if mesh.material:
+            obj.data.materials.append(physical_material(mesh.material))
+        objects.append(obj)
+    for prop in geometry.props:
+        objects.append(add_prop_object(context, prop, collection))
+    context.view_layer.update()
+    return objects
