@@ -124,3 +124,164 @@ def test_the_core_stands_and_walks_on_the_scene(name):
     # it starts on the surface nearest its start point, and has feet on it
     assert nearest_distance(out["root_position"][0], geometry.meshes) < 0.02
     assert (out["leg_states"][0] == sc.LEG_STANCE).sum() >= model.leg_count // 2
+
+
+def test_scene_props_are_valid_and_deterministic():
+    for name in NAMES:
+        first, second = scenes.scene(name), scenes.scene(name)
+        assert len(first.props) == len(second.props)
+        for a, b in zip(first.props, second.props):
+            assert a.shape in scenes.PROP_SHAPES and a.mass > 0
+            assert a.position == b.position and a.rotation == b.rotation and a.size == b.size
+            assert np.isclose(np.linalg.norm(a.rotation), 1.0)
+            mesh = a.local_mesh()
+            assert signed_volume(mesh) > 0, f"{name}/{a.name}: not a solid facing out"
+            if a.shape == "box":
+                assert np.allclose(mesh.positions.max(0) - mesh.positions.min(0), a.size)
+
+
+def test_prop_meshes_enclose_their_shapes():
+    for shape, size, volume in (("box", (0.1, 0.2, 0.3), 0.006),
+                                ("cylinder", (0.1, 0.0, 0.2), np.pi * 0.01 * 0.2),
+                                ("sphere", (0.1, 0.0, 0.0), 4 / 3 * np.pi * 0.001),
+                                ("capsule", (0.1, 0.0, 0.2),
+                                 np.pi * 0.01 * 0.2 + 4 / 3 * np.pi * 0.001)):
+        mesh = scenes.PropData("p", shape, size, 1.0, None, (0, 0, 0)).local_mesh(sides=32)
+        assert signed_volume(mesh) == pytest.approx(volume, rel=0.03), shape
+        extent = mesh.positions.max(0) - mesh.positions.min(0)
+        if shape != "box":
+            assert extent[0] == pytest.approx(2 * size[0])
+            assert extent[2] == pytest.approx(2 * size[0] * (shape != "cylinder") + size[2])
+
+
+def _support_polygon(prop):
+    """The prop's outline where it stands (its lowest face) and its top face, world xy."""
+    world = prop.world_mesh().positions
+    z = world[:, 2]
+    return world[np.isclose(z, z.min(), atol=1e-9)], world[np.isclose(z, z.max(), atol=1e-9)]
+
+
+def test_pile_is_a_heap_of_light_and_heavy_props():
+    geometry = scenes.scene("pile")
+    props = geometry.props
+    assert len(props) >= 30
+    assert {p.shape for p in props} == {"box", "cylinder", "convex"}
+    light = [p for p in props if p.label == "light"]
+    heavy = [p for p in props if p.label == "heavy"]
+    assert len(light) >= 8 and len(heavy) >= 8 and len(light) + len(heavy) == len(props)
+    assert all(p.mass == scenes.PILE_LIGHT_MASS and p.material == "Wood" for p in light)
+    assert all(p.mass == scenes.PILE_HEAVY_MASS and p.material == "Stone" for p in heavy)
+    tops = [p.world_mesh().positions[:, 2].max() for p in props]
+    assert 0.03 < max(tops) < 0.06  # climbable by a tarantula (legs 5-6 cm)
+    # start before the heap, the goal beyond it, both on the ground
+    xs = np.concatenate([p.world_mesh().positions[:, 0] for p in props])
+    assert geometry.start[0] < xs.min() - 0.05 and geometry.goal[0] > xs.max() + 0.05
+    assert geometry.start[2] == 0.0 and geometry.goal[2] == 0.0
+
+
+def test_pile_props_rest_without_interpenetrating():
+    """Every prop stands on the ground or centred on one prop's flat top (its bottom face at the
+    support's top, its centre of mass above the support), and no two props overlap: the outline
+    circles of props on different supports never meet, and stacked props touch only at the
+    support's top."""
+    props = scenes.scene("pile").props
+    meshes = [p.world_mesh().positions for p in props]
+    lows = [m[:, 2].min() for m in meshes]
+    highs = [m[:, 2].max() for m in meshes]
+    centres = [np.array(p.position[:2]) for p in props]
+    radii = [np.linalg.norm(m[:, :2] - c, axis=1).max() for m, c in zip(meshes, centres)]
+    support = {}
+    for i, p in enumerate(props):
+        bottom, _ = _support_polygon(p)
+        assert len(bottom) >= 3, f"{p.name} does not stand on a face"
+        if abs(lows[i]) < 1e-9:
+            support[i] = None
+            continue
+        below = [j for j in range(len(props)) if abs(highs[j] - lows[i]) < 1e-9
+                 and np.linalg.norm(centres[j] - centres[i]) < 1e-9]
+        assert len(below) == 1, f"{p.name} floats at {lows[i]:.4f} m"
+        j = below[0]
+        support[i] = j
+        # centred on a support at least as wide, whose top face holds the centre
+        _, top = _support_polygon(props[j])
+        assert radii[i] <= radii[j] + 1e-9
+        ring = top[:, :2] - centres[i]
+        ring = ring[np.linalg.norm(ring, axis=1) > 1e-9]
+        ring = ring[np.argsort(np.arctan2(ring[:, 1], ring[:, 0]))]
+        edges = np.roll(ring, -1, axis=0) - ring
+        inner = np.abs(np.cross(edges, -ring)) / np.linalg.norm(edges, axis=1)
+        assert inner.min() > 0.004, f"{p.name}: its centre is near the edge of {props[j].name}"
+    for i in range(len(props)):
+        for j in range(i + 1, len(props)):
+            overlap_z = min(highs[i], highs[j]) - max(lows[i], lows[j])
+            if overlap_z <= 1e-9:
+                continue  # one above the other (stacked or not)
+            gap = np.linalg.norm(centres[i] - centres[j]) - radii[i] - radii[j]
+            assert gap > 0.005, f"{props[i].name} and {props[j].name} are {gap:.4f} m apart"
+    # the heap has three layers
+    depth = {}
+    for i in range(len(props)):
+        k, n = i, 0
+        while support[k] is not None:
+            k, n = support[k], n + 1
+        depth[i] = n
+    assert max(depth.values()) == 2
+
+
+def test_rocks_are_convex_and_rest_on_a_face():
+    for p in scenes.scene("pile").props:
+        if p.shape != "convex":
+            continue
+        pts, tris = p.positions, p.triangles
+        a, b, c = (pts[tris[:, k]] for k in range(3))
+        n = np.cross(b - a, c - a)
+        # every vertex on the inner side of every face plane: convex
+        assert (np.einsum("tj,vtj->vt", n, pts[:, None] - a[None]) <= 1e-12).all(), p.name
+        assert np.isclose(pts[:, 2].min(), 0.0) and (pts[:, 2] >= 0).all()
+        assert p.label == "heavy"
+
+
+def test_panes_are_steep_glass_and_wood_with_goals_at_their_tops():
+    geometry = scenes.scene("glass")
+    meshes = {m.name: m for m in geometry.meshes}
+    assert meshes["GlassPane"].material == "Glass" and meshes["WoodPane"].material == "Wood"
+    for pane in ("glass", "wood"):
+        mesh = meshes[f"{pane.capitalize()}Pane"]
+        assert signed_volume(mesh) > 0
+        a, b, c = (mesh.positions[mesh.triangles[:, k]] for k in range(3))
+        n = np.cross(b - a, c - a)
+        n /= np.linalg.norm(n, axis=1, keepdims=True)
+        slopes = np.degrees(np.arccos(np.clip(n[:, 2], -1, 1)))
+        # the face toward the start (normal against +X) is the 70 degree slope
+        front = n[:, 0] < -0.1
+        assert np.allclose(slopes[front], scenes.PANE_SLOPE)
+        goal, start = geometry.points[f"{pane}_goal"], geometry.points[f"{pane}_start"]
+        assert nearest_distance(goal, [mesh]) < 1e-9
+        assert goal[2] > 0.7 * mesh.positions[:, 2].max()
+        assert nearest_distance(start, geometry.meshes) < 1e-9 and start[2] == 0.0
+        lo, hi = mesh.positions[:, 1].min(), mesh.positions[:, 1].max()
+        assert lo < goal[1] < hi and lo < start[1] < hi
+    assert meshes["GlassPane"].positions[:, 1].max() < meshes["WoodPane"].positions[:, 1].min()
+
+
+def test_sand_lies_past_the_wooden_deck():
+    geometry = scenes.scene("sand")
+    meshes = {m.name: m for m in geometry.meshes}
+    deck, sand = meshes["Deck"], meshes["Sand"]
+    assert deck.material == "Wood" and sand.material == "Sand"
+    assert np.allclose(deck.positions[:, 2], 0) and np.allclose(sand.positions[:, 2], 0)
+    assert deck.positions[:, 0].max() == pytest.approx(scenes.SAND_X0)
+    assert sand.positions[:, 0].min() == pytest.approx(scenes.SAND_X0)
+    assert geometry.start[0] < scenes.SAND_X0 < geometry.goal[0]
+    assert nearest_distance(geometry.goal, [sand]) < 1e-9
+
+
+def test_materials_of_the_scenes_are_in_the_shipped_table():
+    import json
+
+    known = json.loads((ROOT / "presets/materials/materials.json").read_text())["materials"]
+    for name in NAMES:
+        geometry = scenes.scene(name)
+        for item in list(geometry.meshes) + list(geometry.props):
+            if item.material is not None:
+                assert item.material.lower() in known, (name, item.name, item.material)
