@@ -72,6 +72,7 @@ test_sanitizers() {
         -DSCUTTLE_PYTHON=OFF -DSCUTTLE_FUZZ=ON >/dev/null
     cmake --build build-asan -j "$JOBS"
     ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+        LSAN_OPTIONS="suppressions=$ROOT/tests/lsan.supp" \
         ctest --test-dir build-asan --output-on-failure -j "$JOBS" -LE open
 }
 

@@ -1072,17 +1072,24 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
     }
 }
 
-/* whether the chain of count points passes into a surface from its front */
-static int segments_enter_surface(const sc_creature_env *env, const sc_vec3 *points, int count)
+/* whether the chain of count points passes into a surface from its front, short of margin before
+   its end (where a foot meets the surface it stands on); the first such point and its normal go
+   to *hit and *normal */
+static int segments_enter_surface(const sc_creature_env *env, const sc_vec3 *points, int count,
+                                  double margin, sc_vec3 *hit, sc_vec3 *normal)
 {
     for (int k = 0; k + 1 < count; k++) {
-        sc_vec3 d = v3_sub(points[k + 1], points[k]), normal;
+        sc_vec3 d = v3_sub(points[k + 1], points[k]);
         double length = v3_len(d), t;
-        if (length > 1e-12 &&
-            sc_query_raycast(env->query, points[k], v3_scale(d, 1.0 / length), length, &t,
-                             &normal) &&
-            v3_dot(normal, d) < 0)
+        double until = k + 2 == count ? length - margin : length;
+        if (until <= 0 || length < 1e-12)
+            continue;
+        sc_vec3 dir = v3_scale(d, 1.0 / length);
+        if (sc_query_raycast(env->query, points[k], dir, until, &t, normal) &&
+            v3_dot(*normal, dir) < 0) {
+            *hit = v3_madd(points[k], dir, t);
             return 1;
+        }
     }
     return 0;
 }
@@ -1123,6 +1130,34 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     sc_ik_result result;
     sc_ik_solve_leg(c->model, i, &parent_pos, &parent_rot, c->scale, &target, &def, angles,
                     &result);
+    /* a leg whose segments pass through a surface (a wall beside the foot, an edge under the
+       knee) solves again with its joints kept above that surface; a planted one only if its foot
+       still holds */
+    {
+        sc_vec3 points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
+        int count =
+            sc_ik_leg_points(c->model, i, &parent_pos, &parent_rot, c->scale, angles, points);
+        if (segments_enter_surface(env, points, count, 2 * c->foot_radius, &hit, &hit_normal)) {
+            double retry[SC_MAX_LEG_JOINTS];
+            memcpy(retry, angles, sizeof retry);
+            sc_ik_def around = def;
+            around.floor_point = hit;
+            around.floor_normal = hit_normal;
+            sc_ik_result again;
+            sc_ik_solve_leg(c->model, i, &parent_pos, &parent_rot, c->scale, &target, &around,
+                            retry, &again);
+            count =
+                sc_ik_leg_points(c->model, i, &parent_pos, &parent_rot, c->scale, retry, points);
+            int holds =
+                c->legs[i].state != SC_LEG_STANCE ||
+                again.error <= fmax(result.error, RELEASE_SHARE * leg->info.length * c->scale);
+            if (holds && !segments_enter_surface(env, points, count, 2 * c->foot_radius, &hit,
+                                                 &hit_normal)) {
+                memcpy(angles, retry, sizeof retry);
+                result = again;
+            }
+        }
+    }
     /* a leg in the air turns no joint faster than MAX_JOINT_STEP a frame: it lags its target
        node rather than snap, moving straight in joint space, unless that would take a segment
        through a surface */
@@ -1138,7 +1173,9 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
             sc_vec3 points[SC_MAX_LEG_JOINTS + 1];
             int count =
                 sc_ik_leg_points(c->model, i, &parent_pos, &parent_rot, c->scale, limited, points);
-            if (!segments_enter_surface(env, points, count)) {
+            sc_vec3 hit, hit_normal;
+            if (!segments_enter_surface(env, points, count, 2 * c->foot_radius, &hit,
+                                        &hit_normal)) {
                 memcpy(angles, limited, sizeof(double) * (size_t)leg->info.joint_count);
                 result.end = points[count - 1];
                 result.error = v3_dist(result.end, target);

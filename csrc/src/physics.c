@@ -1,6 +1,7 @@
 /* ODE adapter: the only file that includes ODE; bodies, static trimeshes and contact handling. */
 #include <math.h>
 #include <ode/ode.h>
+#include <setjmp.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -54,6 +55,7 @@ struct sc_physics {
     dGeomID *boxes;            /* a hull body's box for hull-vs-hull contacts, off by default */
     physics_hull *hulls;       /* one per body slot, used by hull bodies */
     unsigned long random_seed; /* this world's state of ODE's solver randomisation */
+    int failed;                /* 1 once ODE failed inside a step: it is not stepped again */
     int mesh_count;
     physics_mesh meshes[PHYSICS_MAX_MESHES];
     int prop_capacity;
@@ -72,14 +74,27 @@ static void quiet_handler(int errnum, const char *msg, va_list ap)
     (void)ap;
 }
 
+/* where a failing ODE call returns to: ODE aborts the process once its error or debug handler
+   returns, so while a step runs the handler jumps back into sc_physics_step instead */
+static _Thread_local jmp_buf *ode_guard;
+
+static void fatal_handler(int errnum, const char *msg, va_list ap)
+{
+    (void)errnum;
+    (void)msg;
+    (void)ap;
+    if (ode_guard)
+        longjmp(*ode_guard, 1);
+}
+
 static int ode_ready;
 
 sc_status sc_physics_create(sc_vec3 gravity, int max_bodies, sc_physics **out, char *err,
                             size_t err_len)
 {
     if (!ode_ready) {
-        dSetErrorHandler(quiet_handler);
-        dSetDebugHandler(quiet_handler);
+        dSetErrorHandler(fatal_handler);
+        dSetDebugHandler(fatal_handler);
         dSetMessageHandler(quiet_handler);
         if (!dInitODE2(0))
             return sc_fail(SC_ERR_ENGINE, err, err_len, "ODE: initialisation failed");
@@ -355,6 +370,13 @@ static void near_callback(void *data, dGeomID a, dGeomID b)
     dContactGeom geoms[PHYSICS_CONTACTS_PER_PAIR];
     int n = dCollide(a, b, PHYSICS_CONTACTS_PER_PAIR, geoms, sizeof(dContactGeom));
     for (int i = 0; i < n; i++) {
+        /* a degenerate contact (convex pairs can yield one) would poison the bodies' state */
+        const dContactGeom *g = &geoms[i];
+        double normal = sqrt(g->normal[0] * g->normal[0] + g->normal[1] * g->normal[1] +
+                             g->normal[2] * g->normal[2]);
+        if (!isfinite(g->pos[0]) || !isfinite(g->pos[1]) || !isfinite(g->pos[2]) ||
+            !isfinite(g->depth) || !(fabs(normal - 1.0) < 1e-3))
+            continue;
         dContact contact;
         memset(&contact, 0, sizeof contact);
         contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
@@ -372,8 +394,19 @@ static void near_callback(void *data, dGeomID a, dGeomID b)
     }
 }
 
-void sc_physics_step(sc_physics *p, double dt)
+int sc_physics_step(sc_physics *p, double dt)
 {
+    if (p->failed)
+        return 0;
+    jmp_buf guard;
+    jmp_buf *outer = ode_guard;
+    if (setjmp(guard)) {
+        /* ODE gave up inside the step: its state is no longer trustworthy */
+        ode_guard = outer;
+        p->failed = 1;
+        return 0;
+    }
+    ode_guard = &guard;
     /* ODE's quick step shuffles constraints with one process-wide generator: give each world its
        own stream so that worlds stay deterministic whatever else the process steps */
     dRandSetSeed(p->random_seed);
@@ -381,6 +414,8 @@ void sc_physics_step(sc_physics *p, double dt)
     dWorldQuickStep(p->world, dt);
     dJointGroupEmpty(p->contacts);
     p->random_seed = dRandGetSeed();
+    ode_guard = outer;
+    return 1;
 }
 
 void sc_physics_free(sc_physics *p)

@@ -50,8 +50,9 @@ void sc_physics_add_torque(sc_physics *physics, int body, sc_vec3 torque);
 /* mean principal moment of inertia of a body, kg m^2 */
 double sc_physics_inertia(const sc_physics *physics, int body);
 
-/* collides hulls with the environment and each other, then advances by dt */
-void sc_physics_step(sc_physics *physics, double dt);
+/* collides hulls with the environment and each other, then advances by dt; returns 0 (and keeps
+   returning 0) once ODE has failed inside a step */
+int sc_physics_step(sc_physics *physics, double dt);
 
 /* sets a material's contact friction and restitution (materials are ids < SC_MAX_MATERIALS) */
 void sc_physics_set_material(sc_physics *physics, int material, double friction,

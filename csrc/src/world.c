@@ -304,7 +304,10 @@ sc_status sc_world_step(sc_world *w, double dt, char *err, size_t err_len)
             sc_creature_pre_step(&w->creatures[i], &env, h);
         if (w->creature_count > 1)
             gate_hulls(w, h);
-        sc_physics_step(w->physics, h);
+        if (!sc_physics_step(w->physics, h))
+            return sc_fail(SC_ERR_ENGINE, err, err_len,
+                           "world: the physics engine (ODE) failed inside a step; this world "
+                           "can no longer be stepped");
         if (w->dynamic_props && !synced)
             synced = sync_props(w);
         for (int i = 0; i < w->creature_count; i++)

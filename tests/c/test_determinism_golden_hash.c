@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xc063b828d8f1a005ULL},
-    {"Clang-Debug", 0xc063b828d8f1a005ULL},
+    {"GNU-Release", 0xd1583b04fd72e3e4ULL},
+    {"Clang-Debug", 0xd1583b04fd72e3e4ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
