@@ -20,6 +20,9 @@ struct sc_world {
     double frame_dt; /* the last step's dt */
     int creature_count;
     sc_creature *creatures; /* def.max_creatures slots, reserved at creation */
+    int *sweep_order;       /* creatures by body x, kept from step to step (hull gating) */
+    double *sweep_x;        /* their body x this substep */
+    uint8_t *sweep_near;    /* whether another creature is near each one this substep */
     /* materials and what has which */
     int material_count;
     sc_material_def materials[SC_MAX_MATERIALS];
@@ -118,7 +121,10 @@ sc_status sc_world_create(const sc_world_def *def, sc_world **out, char *err, si
     w->material_count = 1;
     w->materials[0] = sc_default_material_def();
     w->creatures = calloc((size_t)d.max_creatures, sizeof(sc_creature));
-    sc_status st = w->creatures
+    w->sweep_order = calloc((size_t)d.max_creatures, sizeof(int));
+    w->sweep_x = calloc((size_t)d.max_creatures, sizeof(double));
+    w->sweep_near = calloc((size_t)d.max_creatures, sizeof(uint8_t));
+    sc_status st = w->creatures && w->sweep_order && w->sweep_x && w->sweep_near
                        ? SC_OK
                        : sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory creating the world");
     if (st == SC_OK)
@@ -141,6 +147,9 @@ void sc_world_free(sc_world *w)
     for (int i = 0; i < w->creature_count; i++)
         sc_creature_release(&w->creatures[i]);
     free(w->creatures);
+    free(w->sweep_order);
+    free(w->sweep_x);
+    free(w->sweep_near);
     free(w->prop_material);
     free(w->strikes.items);
     sc_physics_free(w->physics);
@@ -221,6 +230,7 @@ sc_status sc_world_add_creature(sc_world *w, const sc_model *model, const sc_cre
     sc_creature_solve_pose(&w->creatures[w->creature_count], &env);
     if (out_id)
         *out_id = w->creature_count;
+    w->sweep_order[w->creature_count] = w->creature_count;
     w->creature_count++;
     return SC_OK;
 }
@@ -271,20 +281,43 @@ static int sync_props(sc_world *w)
    caught before they overlap */
 static void gate_hulls(sc_world *w, double h)
 {
-    for (int i = 0; i < w->creature_count; i++) {
+    int n = w->creature_count;
+    double widest = 0;
+    for (int i = 0; i < n; i++) {
+        w->sweep_x[i] = sc_physics_position(w->physics, w->creatures[i].body).x;
+        w->sweep_near[i] = 0;
+        widest = fmax(widest, w->creatures[i].hull_radius);
+    }
+    /* sort and sweep along x: the order of the last substep is nearly right, so insertion sort
+       takes about one pass */
+    for (int k = 1; k < n; k++) {
+        int moving = w->sweep_order[k], j = k - 1;
+        while (j >= 0 && w->sweep_x[w->sweep_order[j]] > w->sweep_x[moving]) {
+            w->sweep_order[j + 1] = w->sweep_order[j];
+            j--;
+        }
+        w->sweep_order[j + 1] = moving;
+    }
+    for (int k = 0; k < n; k++) {
+        int i = w->sweep_order[k];
         const sc_creature *a = &w->creatures[i];
         sc_vec3 pa = sc_physics_position(w->physics, a->body);
-        int near = 0;
-        for (int j = 0; j < w->creature_count && !near; j++) {
+        /* pairs nearer than 1.5 times their bounding radii, among those close along x */
+        for (int m = k + 1; m < n && w->sweep_x[w->sweep_order[m]] - pa.x < 3.0 * widest; m++) {
+            int j = w->sweep_order[m];
             const sc_creature *b = &w->creatures[j];
-            near = j != i && v3_dist(pa, sc_physics_position(w->physics, b->body)) <
-                                 1.5 * (a->hull_radius + b->hull_radius);
+            if (v3_dist(pa, sc_physics_position(w->physics, b->body)) <
+                1.5 * (a->hull_radius + b->hull_radius))
+                w->sweep_near[i] = w->sweep_near[j] = 1;
         }
+    }
+    for (int i = 0; i < n; i++) {
+        const sc_creature *a = &w->creatures[i];
         double travel =
             (v3_len(sc_physics_velocity(w->physics, a->body)) +
              v3_len(sc_physics_angular_velocity(w->physics, a->body)) * a->hull_radius) *
             h;
-        sc_physics_set_hull_contacts(w->physics, a->body, near, travel);
+        sc_physics_set_hull_contacts(w->physics, a->body, w->sweep_near[i], travel);
     }
 }
 
