@@ -815,7 +815,15 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
     for (int i = 0; i < n; i++)
         held |= c->legs[i].state == SC_LEG_STANCE && (c->legs[i].flags & SC_FLAG_STRETCHED);
     sc_vec3 wanted = swinging && !held ? push_velocity : v3(0, 0, 0);
-    force = v3_madd(force, v3_sub(wanted, along), c->mass / (PUSH_TAU * c->time_scale));
+    sc_vec3 push = v3_scale(v3_sub(wanted, along), c->mass / (PUSH_TAU * c->time_scale));
+    force = v3_add(force, push);
+    /* the feet push off what they stand on: a prop under an anchored foot takes its share of
+       the push back */
+    if (env->surfaces.any && anchored > 0)
+        for (int i = 0; i < n; i++)
+            if (c->legs[i].state == SC_LEG_STANCE && c->legs[i].prop >= 0)
+                sc_physics_prop_add_force_at(env->physics, c->legs[i].prop,
+                                             v3_scale(push, -1.0 / anchored), c->legs[i].contact);
     /* a creature whose feet let go falls: no leg holds it up or pushes it; its hull collides
        with everything, and it never moves past the first surface in its way within a substep
        (the hull is thin next to a fall's travel per substep) */

@@ -74,6 +74,11 @@ static void quiet_handler(int errnum, const char *msg, va_list ap)
     (void)ap;
 }
 
+/* marks the bodies of props (their ODE user data), whose contacts carry rolling friction */
+static int prop_marker = 1;
+/* rolling and spinning friction of a prop's contacts: the torque per newton of normal force, m */
+#define PROP_ROLLING_FRICTION 0.005
+
 /* where a failing ODE call returns to: ODE aborts the process once its error or debug handler
    returns, so while a step runs the handler jumps back into sc_physics_step instead */
 static _Thread_local jmp_buf *ode_guard;
@@ -386,6 +391,13 @@ static void near_callback(void *data, dGeomID a, dGeomID b)
             contact.surface.bounce_vel = 0.05;
         }
         contact.surface.mu = mu;
+        /* a prop also resists rolling and spinning on what it rests on, as real solids do:
+           without it the facets of a convex rock on a mesh keep it turning slowly for ever */
+        if ((ba && dBodyGetData(ba) == &prop_marker) || (bb && dBodyGetData(bb) == &prop_marker)) {
+            contact.surface.mode |= dContactRolling;
+            contact.surface.rho = contact.surface.rho2 = PROP_ROLLING_FRICTION;
+            contact.surface.rhoN = PROP_ROLLING_FRICTION;
+        }
         contact.surface.soft_erp = 0.3;
         contact.surface.soft_cfm = 1e-5;
         contact.geom = geoms[i];
@@ -629,6 +641,7 @@ sc_status sc_physics_add_prop(sc_physics *p, const sc_prop_def *def, int capacit
         /* props at rest go to sleep, so that a settled pile costs nothing and does not creep */
         dBodySetAutoDisableFlag(prop->body, 1);
         dBodySetAutoDisableSteps(prop->body, 20);
+        dBodySetData(prop->body, &prop_marker);
     } else {
         dGeomSetPosition(prop->geom, at.x, at.y, at.z);
         dGeomSetQuaternion(prop->geom, q);

@@ -94,15 +94,16 @@ def test_pile_boxes_and_cylinders_at_rest_stay_at_rest(pile_at_rest):
     assert worst[0] < 1e-3, worst
 
 
-@pytest.mark.open
 def test_pile_rocks_at_rest_stay_at_rest(pile_at_rest):
-    # the core's convex props creep on a triangle-mesh ground (ODE convex-trimesh contacts)
     geometry, drift = pile_at_rest
     worst = max((drift[p.name], p.name) for p in geometry.props if p.shape == "convex")
     print(f"pile at rest, rocks: worst drift in 10 s {1000 * worst[0]:.3f} mm ({worst[1]})")
     assert worst[0] < 1e-3, worst
 
 
+# open: the tarantula climbs the pile and reaches the far side, and its feet pass their share
+# of its weight and push to the props under them, but the light blocks lie flat in the top layer
+# and friction holds them (about 1 mm of movement); legs in the air do not kick props yet
 @pytest.mark.open
 def test_tarantula_crosses_the_pile_moving_light_props_only(empty):
     from scuttle.io import scenes
