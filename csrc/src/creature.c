@@ -1125,9 +1125,11 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     def.use_floor = 1;
     def.floor_point = c->legs[i].contact;
     def.floor_normal = c->legs[i].normal;
-    /* a planted leg takes no fresh answer that would turn a joint faster than a leg in the air */
+    /* a planted leg takes no fresh answer that would turn a joint faster than a leg in the air,
+       unless that is the only way it keeps its foot where it stands */
     if (c->legs[i].state == SC_LEG_STANCE)
         def.max_restart_jump = MAX_JOINT_STEP;
+    double start_angles[SC_MAX_LEG_JOINTS];
     /* warm start where the joints are heading: last frame's change carried on */
     double *angles = c->legs[i].angles;
     for (int j = 0; j < leg->info.joint_count; j++) {
@@ -1135,9 +1137,24 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         angles[j] += angles[j] - c->legs[i].previous_angles[j];
         c->legs[i].previous_angles[j] = last;
     }
+    memcpy(start_angles, angles, sizeof start_angles);
     sc_ik_result result;
     sc_ik_solve_leg(c->model, i, &parent_pos, &parent_rot, c->scale, &target, &def, angles,
                     &result);
+    if (c->legs[i].state == SC_LEG_STANCE &&
+        result.error > RELEASE_SHARE * leg->info.length * c->scale) {
+        double jumped[SC_MAX_LEG_JOINTS];
+        memcpy(jumped, start_angles, sizeof jumped);
+        sc_ik_def any = def;
+        any.max_restart_jump = HUGE_VAL;
+        sc_ik_result held;
+        sc_ik_solve_leg(c->model, i, &parent_pos, &parent_rot, c->scale, &target, &any, jumped,
+                        &held);
+        if (held.error < result.error) {
+            memcpy(angles, jumped, sizeof jumped);
+            result = held;
+        }
+    }
     /* a leg whose segments pass through a surface (a wall beside the foot, an edge under the
        knee) solves again with its joints kept above that surface; a planted one only if its foot
        still holds */
