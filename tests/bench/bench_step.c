@@ -53,20 +53,9 @@ static double measure(const sc_model *model, const test_mesh *mesh, int count, i
     sc_world *world = test_world(mesh, 4);
     if (!world)
         return -1;
-    int side = (int)ceil(sqrt(count));
-    for (int k = 0; k < count; k++) {
-        sc_creature_def def = sc_default_creature_def();
-        def.position =
-            (sc_vec3){-1.5 + 3.0 * (k % side) / side, -1.5 + 3.0 * (k / side) / side, 0.05};
-        def.seed = (uint64_t)k + 1;
-        int id;
-        if (sc_world_add_creature(world, model, &def, &id, err, sizeof err) != SC_OK) {
-            fprintf(stderr, "%s\n", err);
-            sc_world_free(world);
-            return -1;
-        }
-        sc_steering steer = {SC_STEER_VELOCITY, {0.12, 0.04, 0}, {0, 0, 0}, 0, 0};
-        sc_world_set_steering(world, id, &steer, err, sizeof err);
+    if (test_add_walkers(world, model, count) < 0) {
+        sc_world_free(world);
+        return -1;
     }
     for (int f = 0; f < 60; f++)
         sc_world_step(world, 1.0 / 60, err, sizeof err);

@@ -3,7 +3,6 @@
 import bpy
 import numpy as np
 from mathutils import Vector
-from mathutils.bvhtree import BVHTree
 
 from conftest import rig_path
 
@@ -159,12 +158,9 @@ class SolidSurface:
     the riser's plane)."""
 
     def __init__(self, meshes):
-        verts, tris, base = [], [], 0
-        for mesh in meshes:
-            verts.extend(map(tuple, mesh.positions.tolist()))
-            tris.extend(tuple(int(i) + base for i in t) for t in mesh.triangles.tolist())
-            base += len(mesh.positions)
-        self.tree = BVHTree.FromPolygons(verts, tris, all_triangles=True)
+        from scuttle.blender.quality import bvh_of
+
+        self.tree = bvh_of(meshes)
 
     def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Signed distance (N,) of points (N, 3), negative inside, and the normal (N, 3) of the

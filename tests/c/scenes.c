@@ -408,3 +408,23 @@ done:
     test_mesh_free(&pane);
     return best;
 }
+
+int test_add_walkers(sc_world *world, const sc_model *model, int count)
+{
+    char err[512];
+    int side = (int)ceil(sqrt(count));
+    for (int k = 0; k < count; k++) {
+        sc_creature_def def = sc_default_creature_def();
+        def.position =
+            (sc_vec3){-1.5 + 3.0 * (k % side) / side, -1.5 + 3.0 * (k / side) / side, 0.05};
+        def.seed = (uint64_t)k + 1;
+        int id;
+        if (sc_world_add_creature(world, model, &def, &id, err, sizeof err) != SC_OK) {
+            fprintf(stderr, "%s\n", err);
+            return -1;
+        }
+        sc_steering steer = {SC_STEER_VELOCITY, {0.12, 0.04, 0}, {0, 0, 0}, 0, 0};
+        sc_world_set_steering(world, id, &steer, err, sizeof err);
+    }
+    return 0;
+}

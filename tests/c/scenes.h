@@ -91,4 +91,8 @@ sc_material_def test_wood(void);
 double test_climb_pane(sc_model *model, const sc_material_def *material, double slope_deg,
                        double *pane_length);
 
+/** Adds count huntsman-like walkers of model on a grid over [-1.5, 1.5]^2, each walking at
+    (0.12, 0.04) m/s with its own seed (the benchmarks' crowd); returns -1 (printed) on error. */
+int test_add_walkers(sc_world *world, const sc_model *model, int count);
+
 #endif

@@ -15,16 +15,21 @@ from ..io import metrics
 from . import armature as arm
 
 
+def bvh_of(meshes) -> BVHTree:
+    """One BVH over the triangles of all meshes (objects with positions and triangles)."""
+    verts, tris, base = [], [], 0
+    for mesh in meshes:
+        verts.extend(map(tuple, mesh.positions.tolist()))
+        tris.extend(tuple(int(i) + base for i in t) for t in mesh.triangles.tolist())
+        base += len(mesh.positions)
+    return BVHTree.FromPolygons(verts, tris, all_triangles=True)
+
+
 class Surface:
     """Queries on the environment's triangles: nearest point, height over it, depth under it."""
 
     def __init__(self, meshes):
-        verts, tris, base = [], [], 0
-        for mesh in meshes:
-            verts.extend(map(tuple, mesh.positions.tolist()))
-            tris.extend(tuple(int(i) + base for i in t) for t in mesh.triangles.tolist())
-            base += len(mesh.positions)
-        self.tree = BVHTree.FromPolygons(verts, tris, all_triangles=True)
+        self.tree = bvh_of(meshes)
 
     def inside(self, p: Vector) -> bool:
         """True when p is under the surface: a ray straight up leaves through a face's front."""
