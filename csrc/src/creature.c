@@ -37,6 +37,9 @@
 #define UNREACHABLE_SHARE 0.002
 /* ... and a planted foot IK leaves farther than this share off its contact lets go */
 #define RELEASE_SHARE 0.01
+/* the share of the body's mass in one leg, whose momentum a swinging foot passes to a prop it
+   runs into */
+#define LEG_MASS_SHARE 0.05
 /* the fewest animation frames a swing spans */
 #define SWING_FRAMES 3
 /* the most a joint of a leg in the air turns in one frame, radians (the bone-rotation bound of
@@ -694,10 +697,25 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         sc_vec3 n;
         if (distance > 1e-12) {
             sc_vec3 dir = v3_scale(move, 1.0 / distance);
-            if (sc_query_raycast(env->query, sim->previous, dir, distance + c->foot_radius, &t,
-                                 &n) &&
-                v3_dot(dir, n) < 0)
-                goal = v3_madd(goal, n, -(distance + c->foot_radius - t) * v3_dot(dir, n));
+            sc_query_hit hit = {-1, -1};
+            if (sc_query_raycast_hit(env->query, sim->previous, dir, distance + c->foot_radius, &t,
+                                     &n, &hit) &&
+                v3_dot(dir, n) < 0) {
+                double into = -(distance + c->foot_radius - t) * v3_dot(dir, n);
+                goal = v3_madd(goal, n, into);
+                /* a foot swung into a loose prop kicks it: the leg pushes the prop's surface
+                   along until it gives way as fast as the foot comes on */
+                if (hit.prop >= 0 && sc_physics_prop_dynamic(env->physics, hit.prop)) {
+                    sc_vec3 at = v3_madd(sim->previous, dir, t);
+                    double closing =
+                        into / dt +
+                        v3_dot(sc_physics_prop_point_velocity(env->physics, hit.prop, at), n);
+                    if (closing > 0)
+                        sc_physics_prop_add_force_at(
+                            env->physics, hit.prop,
+                            v3_scale(n, -LEG_MASS_SHARE * c->mass * closing / dt), at);
+                }
+            }
         }
         sc_physics_set_velocity(env->physics, sim->body,
                                 v3_scale(v3_sub(goal, sim->previous), 1.0 / dt));

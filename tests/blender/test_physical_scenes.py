@@ -101,10 +101,6 @@ def test_pile_rocks_at_rest_stay_at_rest(pile_at_rest):
     assert worst[0] < 1e-3, worst
 
 
-# open: the tarantula climbs the pile and reaches the far side, and its feet pass their share
-# of its weight and push to the props under them, but the light blocks lie flat in the top layer
-# and friction holds them (about 1 mm of movement); legs in the air do not kick props yet
-@pytest.mark.open
 def test_tarantula_crosses_the_pile_moving_light_props_only(empty):
     from scuttle.io import scenes
 
