@@ -898,7 +898,7 @@ static int sweep(const sc_creature *c, const sc_creature_env *env, sc_vec3 a, sc
 static int foot_caught_up(const sc_creature *c, const sc_creature_env *env, int leg)
 {
     const sc_leg_sim *sim = &c->legs[leg];
-    return sim->lag <= 2 * c->foot_radius ||
+    return v3_len(sim->shortfall) <= 2 * c->foot_radius ||
            (sim->touched && sim->touch_wait >= 3.0 * env->frame_dt - 1e-12);
 }
 
@@ -1228,7 +1228,6 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
     c->legs[i].shortfall = v3_sub(target, result.end);
     c->legs[i].reached = result.end;
-    c->legs[i].lag = v3_dist(result.end, target);
     return result.error;
 }
 

@@ -32,7 +32,6 @@ typedef struct sc_leg_sim {
     double phase;      /* elapsed / duration now, or at the strike that anchored the leg */
     int touched;       /* struck early: resting on touch_point until the swing may end */
     double touch_wait; /* seconds resting there so far */
-    double lag;        /* how far the foot the last IK solve reached is from its target */
     sc_vec3 touch_point, touch_normal;
     int search_probe; /* search reflex: probes tried so far */
     /* the surface the foot stands on */

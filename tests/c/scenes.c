@@ -62,6 +62,16 @@ void test_mesh_box(test_mesh *m, const double lo[3], const double hi[3])
     test_mesh_quad(m, p[0], p[1], p[5], p[4]); /* -y */
 }
 
+/* v rotated by the unit quaternion q */
+sc_vec3 test_rotate(sc_quat q, sc_vec3 v)
+{
+    /* t = 2 (q.xyz x v); v' = v + w t + q.xyz x t */
+    double tx = 2 * (q.y * v.z - q.z * v.y), ty = 2 * (q.z * v.x - q.x * v.z),
+           tz = 2 * (q.x * v.y - q.y * v.x);
+    return (sc_vec3){v.x + q.w * tx + q.y * tz - q.z * ty, v.y + q.w * ty + q.z * tx - q.x * tz,
+                     v.z + q.w * tz + q.x * ty - q.y * tx};
+}
+
 test_mesh test_flat_ground(double half)
 {
     test_mesh m = {0};

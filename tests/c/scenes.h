@@ -26,6 +26,9 @@ void test_mesh_quad(test_mesh *mesh, const double a[3], const double b[3], const
 /** Frees the mesh arrays. */
 void test_mesh_free(test_mesh *mesh);
 
+/** Returns v rotated by the unit quaternion q (wxyz). */
+sc_vec3 test_rotate(sc_quat q, sc_vec3 v);
+
 /** Adds the axis-aligned box lo..hi with its faces pointing out. */
 void test_mesh_box(test_mesh *mesh, const double lo[3], const double hi[3]);
 

@@ -37,9 +37,7 @@ static sc_vec3 walk(sc_model *model, const test_mesh *mesh, sc_orient_mode mode,
         *closest = fmin(*closest, d);
     }
     /* the body frame's z axis in world */
-    sc_quat q = body.rotation;
-    up = (sc_vec3){2 * (q.x * q.z + q.w * q.y), 2 * (q.y * q.z - q.w * q.x),
-                   1 - 2 * (q.x * q.x + q.y * q.y)};
+    up = test_rotate(body.rotation, (sc_vec3){0, 0, 1});
     sc_world_free(world);
     return up;
 }

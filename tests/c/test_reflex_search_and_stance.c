@@ -12,16 +12,6 @@
 #define TOP 0.1
 #define EDGE 0.06
 
-/* v rotated by the unit quaternion q */
-static sc_vec3 rotate(sc_quat q, sc_vec3 v)
-{
-    /* t = 2 (q.xyz x v); v' = v + w t + q.xyz x t */
-    double tx = 2 * (q.y * v.z - q.z * v.y), ty = 2 * (q.z * v.x - q.x * v.z),
-           tz = 2 * (q.x * v.y - q.y * v.x);
-    return (sc_vec3){v.x + q.w * tx + q.y * tz - q.z * ty, v.y + q.w * ty + q.z * tx - q.x * tz,
-                     v.z + q.w * tz + q.x * ty - q.y * tx};
-}
-
 static sc_world *world_with(test_mesh *mesh)
 {
     sc_world *world = test_world(mesh, 4);
@@ -97,7 +87,7 @@ static void stance_reflex_steps_while_turning_on_the_spot(sc_model *model)
     sc_body_state start;
     sc_world_body_state(world, id, &start);
     /* a heading straight behind at a crawl too slow to count as walking: a turn on the spot */
-    sc_vec3 back = rotate(start.rotation, (sc_vec3){-1e-3, 0, 0});
+    sc_vec3 back = test_rotate(start.rotation, (sc_vec3){-1e-3, 0, 0});
     sc_steering steer = {SC_STEER_VELOCITY, back, {0, 0, 0}, 0, 0};
     sc_world_set_steering(world, id, &steer, err, sizeof err);
     int legs = sc_model_leg_count(model);
@@ -130,15 +120,15 @@ static void stance_reflex_steps_while_turning_on_the_spot(sc_model *model)
     for (int l = 0; l < legs; l++) {
         sc_leg_info info;
         sc_model_leg_info(model, l, &info);
-        sc_vec3 rest = rotate(end.rotation, info.rest_foot);
+        sc_vec3 rest = test_rotate(end.rotation, info.rest_foot);
         double dx = contacts[3 * l] - end.position.x - rest.x;
         double dy = contacts[3 * l + 1] - end.position.y - rest.y;
         if (states[l] == SC_LEG_STANCE && hypot(dx, dy) > worst_offset)
             worst_offset = hypot(dx, dy);
         stride = fmax(stride, attrs->legs[l].max_stride);
     }
-    sc_vec3 f0 = rotate(start.rotation, (sc_vec3){1, 0, 0});
-    sc_vec3 f1 = rotate(end.rotation, (sc_vec3){1, 0, 0});
+    sc_vec3 f0 = test_rotate(start.rotation, (sc_vec3){1, 0, 0});
+    sc_vec3 f1 = test_rotate(end.rotation, (sc_vec3){1, 0, 0});
     double turned = acos(fmax(-1.0, fmin(1.0, f0.x * f1.x + f0.y * f1.y + f0.z * f1.z))) * 180 /
                     3.14159265358979323846;
     double moved =
