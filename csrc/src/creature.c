@@ -47,6 +47,9 @@
 #define MAX_JOINT_STEP (28.0 * SC_PI / 180.0)
 /* a foot on a prop lets go when the prop has turned its surface this far (degrees) */
 #define PROP_TIP_DEG 35.0
+/* a surface ahead whose normal is farther than this (cosine) from the body's up is across its way
+ */
+#define AHEAD_COS 0.7
 /* a foot that strikes a surface too steep to hold slides down it this long (s at scale 1) */
 #define SLIP_TIME 0.15
 /* ... over this share of the leg's length */
@@ -173,6 +176,7 @@ static void anchor(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 
         }
     }
     sim->state = SC_LEG_STANCE;
+    sim->just_planted = 1;
     sim->phase = sim->duration > 0 ? sim->elapsed / sim->duration : 0.0;
     sim->contact = point;
     sim->normal = normal;
@@ -599,6 +603,51 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     sc_physics_set_kinematic(env->physics, sim->body, 0);
 }
 
+/* the body looks ahead, as far as its front legs reach, for a surface across its way: a wall or
+   a riser in front, or the face below an edge where the ground ends; the orientation module
+   leans toward it before the feet get there (c->ahead_normal, c->ahead_share) */
+static void look_ahead(sc_creature *c, const sc_creature_env *env, sc_vec3 position,
+                       sc_quat rotation)
+{
+    const sc_model *m = c->model;
+    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    sc_vec3 forward = quat_rotate(rotation, v3(1, 0, 0));
+    double reach = m->legs[0].reach * c->scale + m->hull[7].x * c->scale, t;
+    double elev = m->attributes.init_elev * c->scale;
+    sc_vec3 n;
+    c->ahead_share = 0;
+    /* a wall in front */
+    if (sc_query_raycast(env->query, position, forward, reach, &t, &n)) {
+        if (v3_dot(n, forward) < 0 && v3_dot(n, up) < AHEAD_COS) {
+            c->ahead_normal = n;
+            c->ahead_share = 1.0 - t / reach;
+        }
+        return;
+    }
+    /* the ground under the far end of the reach: where it is missing, the nearest place along
+       the way where it ends, and the face below that edge */
+    sc_vec3 down = v3_scale(up, -1);
+    double drop = 3.0 * elev;
+    if (sc_query_raycast(env->query, v3_madd(position, forward, reach), down, drop, &t, &n))
+        return;
+    double lo = 0, hi = reach;
+    for (int k = 0; k < 4; k++) {
+        double mid = 0.5 * (lo + hi);
+        if (sc_query_raycast(env->query, v3_madd(position, forward, mid), down, drop, &t, &n))
+            lo = mid;
+        else
+            hi = mid;
+    }
+    /* from just past the edge, down and back toward the body */
+    sc_vec3 past = v3_madd(v3_madd(position, forward, hi), down, 2.0 * elev);
+    sc_vec3 back = v3_norm(v3_sub(down, forward));
+    if (sc_query_raycast(env->query, past, back, reach, &t, &n) && v3_dot(n, back) < 0 &&
+        v3_dot(n, up) < AHEAD_COS) {
+        c->ahead_normal = n;
+        c->ahead_share = 1.0 - hi / reach;
+    }
+}
+
 void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
 {
     const sc_model *m = c->model;
@@ -778,6 +827,9 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         if (into > allowed)
             push_velocity = v3_madd(push_velocity, ahead_normal, into - allowed);
     }
+    /* once a frame the body looks ahead for a surface across its way */
+    if (refresh)
+        look_ahead(c, env, position, rotation);
     /* the hull's contacts run only when a whisker feels a surface near enough to touch it:
        Embree's point queries are the broad phase in front of ODE's narrow phase */
     sc_physics_set_colliding(env->physics, c->body, nearest < HULL_GATE_SHARE * target);
@@ -894,12 +946,41 @@ static int sweep(const sc_creature *c, const sc_creature_env *env, sc_vec3 a, sc
     return 0;
 }
 
-/* whether a swinging foot is at its target node, or has been kept waiting for three frames */
-static int foot_caught_up(const sc_creature *c, const sc_creature_env *env, int leg)
+/* whether a foot's target node has waited three frames on a surface for the foot */
+static int waited_long(const sc_leg_sim *sim, const sc_creature_env *env)
+{
+    return sim->touched && sim->touch_wait >= 3.0 * env->frame_dt - 1e-12;
+}
+
+/* whether a foot can plant on point without a joint turning faster than MAX_JOINT_STEP from
+   where the leg holds it */
+static int foot_can_plant(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation,
+                          sc_vec3 point, sc_vec3 normal)
 {
     const sc_leg_sim *sim = &c->legs[leg];
-    return v3_len(sim->shortfall) <= 2 * c->foot_radius ||
-           (sim->touched && sim->touch_wait >= 3.0 * env->frame_dt - 1e-12);
+    if (v3_dist(sim->reached, point) <= 2 * c->foot_radius)
+        return 1;
+    /* the answer nearest the leg's pose, from that pose alone */
+    sc_vec3 parent_pos;
+    sc_quat parent_rot;
+    leg_parent(c, leg, position, rotation, &parent_pos, &parent_rot);
+    sc_ik_def def = sc_default_ik_def();
+    def.restarts = 0;
+    def.use_floor = 1;
+    def.floor_point = point;
+    def.floor_normal = normal;
+    const sc_model_leg *ml = &c->model->legs[leg];
+    double angles[SC_MAX_LEG_JOINTS];
+    memcpy(angles, sim->angles, sizeof angles);
+    sc_ik_result result;
+    sc_ik_solve_leg(c->model, leg, &parent_pos, &parent_rot, c->scale, &point, &def, angles,
+                    &result);
+    if (result.error > RELEASE_SHARE * ml->info.length * c->scale)
+        return 0;
+    for (int j = 0; j < ml->info.joint_count; j++)
+        if (fabs(angles[j] - sim->angles[j]) > MAX_JOINT_STEP)
+            return 0;
+    return 1;
 }
 
 /* a swing may anchor after a share of its path and two animation frames */
@@ -918,6 +999,8 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
     int orient = 0;
     for (int i = 0; i < n; i++) {
         sc_leg_sim *sim = &c->legs[i];
+        sc_vec3 coxa =
+            v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
         if (sim->state == SC_LEG_STANCE && sim->prop >= 0) {
             /* a foot on a prop moves with it, and lets go when the prop tips too far */
             sc_vec3 pp;
@@ -945,13 +1028,14 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             /* anchoring: the stride ends where the target node strikes a surface (§5.4) */
             sim->elapsed += dt;
             sim->phase = sim->elapsed / sim->duration;
-            sc_vec3 coxa =
-                v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
             if (sim->touched) {
                 /* touched: wait on the surface until the swing has lasted long enough and the
                    foot, turning its joints at a bounded rate, has caught up with the node */
                 sim->touch_wait += dt;
-                if (swing_long_enough(sim, env) && foot_caught_up(c, env, i)) {
+                if (swing_long_enough(sim, env) &&
+                    (waited_long(sim, env) ||
+                     foot_can_plant(c, i, position, rotation, sim->touch_point,
+                                    sim->touch_normal))) {
                     anchor(c, env, i, sim->touch_point, sim->touch_normal);
                     orient = 1;
                 }
@@ -977,7 +1061,9 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                     sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
                     sim->state = SC_LEG_SEARCH;
                     sim->search_probe = 0;
-                } else if (swing_long_enough(sim, env) && foot_caught_up(c, env, i)) {
+                    sim->touched = 0;
+                } else if (swing_long_enough(sim, env) &&
+                           foot_can_plant(c, i, position, rotation, point, normal)) {
                     anchor(c, env, i, point, normal);
                     orient = 1;
                 } else {
@@ -992,7 +1078,17 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             } else if (sim->elapsed >= sim->duration) {
                 sim->state = SC_LEG_SEARCH;
                 sim->search_probe = 0;
+                sim->touched = 0;
                 sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
+            }
+        } else if (sim->state == SC_LEG_SEARCH && sim->touched) {
+            /* a surface found: the foot plants on it once it has got there, three frames at
+               most */
+            sim->touch_wait += dt;
+            if (waited_long(sim, env) ||
+                foot_can_plant(c, i, position, rotation, sim->touch_point, sim->touch_normal)) {
+                anchor(c, env, i, sim->touch_point, sim->touch_normal);
+                orient = 1;
             }
         } else if (sim->state == SC_LEG_SEARCH) {
             /* search reflex: probe in widening circles; give up by retracting to the rest place.
@@ -1001,11 +1097,22 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             int found = 0;
             if (sim->elapsed >= 2.0 * env->frame_dt - 1e-12)
                 found = sc_reflex_search(c, env, i, position, rotation, &point, &normal);
-            if (found > 0 && !may_anchor(c, env, normal))
+            /* a surface the foot cannot hold, or the leg cannot reach, is searched past */
+            if (found > 0 && (!may_anchor(c, env, normal) ||
+                              !leg_reaches(c, i, position, rotation, point, normal)))
                 found = 0;
-            if (found > 0) {
+            if (found > 0 && foot_can_plant(c, i, position, rotation, point, normal)) {
                 anchor(c, env, i, point, normal);
                 orient = 1;
+            } else if (found > 0) {
+                /* the target node goes to the surface found and waits for the foot there */
+                sim->touched = 1;
+                sim->touch_wait = 0;
+                sim->touch_point = point;
+                sim->touch_normal = normal;
+                sc_physics_set_position(env->physics, sim->body,
+                                        v3_madd(point, normal, c->foot_radius));
+                sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
             } else if (found < 0) {
                 /* give up: retract toward the rest place with a fresh stride */
                 start_stride(c, env, i, position, rotation,
@@ -1013,8 +1120,6 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             }
         }
         /* limb integrity: flag a leg whose foot is nearly out of reach of its coxa */
-        sc_vec3 coxa =
-            v3_add(position, quat_rotate(rotation, v3_scale(m->legs[i].coxa_body, c->scale)));
         double reach = m->legs[i].reach * c->scale;
         double span = v3_dist(coxa, sim->contact);
         if (sim->state == SC_LEG_STANCE &&
@@ -1065,6 +1170,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                 continue;
             sim->state = SC_LEG_SEARCH;
             sim->search_probe = 0;
+            sim->touched = 0;
             sim->prop = -1;
             sc_physics_set_kinematic(env->physics, sim->body, 0);
             sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
@@ -1120,6 +1226,31 @@ static int segments_enter_surface(const sc_creature_env *env, const sc_vec3 *poi
     return 0;
 }
 
+/* the pose of leg moved from its last frame's angles straight in joint space toward angles, as far
+   as MAX_JOINT_STEP allows; 1 with the pose and its end effector when angles turn some joint
+   faster than that and the limited pose keeps its segments out of surfaces */
+static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
+                        const sc_vec3 *parent_pos, const sc_quat *parent_rot, const double *angles,
+                        double *limited, sc_vec3 *end)
+{
+    const sc_model_leg *leg = &c->model->legs[i];
+    const double *before = c->legs[i].previous_angles;
+    double largest = 0;
+    for (int j = 0; j < leg->info.joint_count; j++)
+        largest = fmax(largest, fabs(angles[j] - before[j]));
+    if (largest <= MAX_JOINT_STEP)
+        return 0;
+    double share = MAX_JOINT_STEP / largest;
+    for (int j = 0; j < leg->info.joint_count; j++)
+        limited[j] = before[j] + share * (angles[j] - before[j]);
+    sc_vec3 points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
+    int count = sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, limited, points);
+    if (segments_enter_surface(env, points, count, 2 * c->foot_radius, &hit, &hit_normal))
+        return 0;
+    *end = points[count - 1];
+    return 1;
+}
+
 /* solves leg's IK for the body at position and rotation from a warm start; returns the error */
 static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_vec3 position,
                         sc_quat rotation)
@@ -1152,7 +1283,8 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     double *angles = c->legs[i].angles;
     for (int j = 0; j < leg->info.joint_count; j++) {
         double last = angles[j];
-        angles[j] += angles[j] - c->legs[i].previous_angles[j];
+        if (c->legs[i].state != SC_LEG_STANCE)
+            angles[j] += angles[j] - c->legs[i].previous_angles[j];
         c->legs[i].previous_angles[j] = last;
     }
     memcpy(start_angles, angles, sizeof start_angles);
@@ -1201,29 +1333,20 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
             }
         }
     }
-    /* a leg in the air turns no joint faster than MAX_JOINT_STEP a frame: it lags its target
-       node rather than snap, moving straight in joint space, unless that would take a segment
-       through a surface */
-    if (c->legs[i].state != SC_LEG_STANCE) {
-        double largest = 0;
-        for (int j = 0; j < leg->info.joint_count; j++)
-            largest = fmax(largest, fabs(angles[j] - c->legs[i].previous_angles[j]));
-        if (largest > MAX_JOINT_STEP) {
-            double share = MAX_JOINT_STEP / largest, limited[SC_MAX_LEG_JOINTS];
-            for (int j = 0; j < leg->info.joint_count; j++)
-                limited[j] = c->legs[i].previous_angles[j] +
-                             share * (angles[j] - c->legs[i].previous_angles[j]);
-            sc_vec3 points[SC_MAX_LEG_JOINTS + 1];
-            int count =
-                sc_ik_leg_points(c->model, i, &parent_pos, &parent_rot, c->scale, limited, points);
-            sc_vec3 hit, hit_normal;
-            if (!segments_enter_surface(env, points, count, 2 * c->foot_radius, &hit,
-                                        &hit_normal)) {
-                memcpy(angles, limited, sizeof(double) * (size_t)leg->info.joint_count);
-                result.end = points[count - 1];
-                result.error = v3_dist(result.end, target);
-            }
-        }
+    /* no joint turns faster than MAX_JOINT_STEP a frame. A leg in the air lags its target node
+       rather than snap. A leg planted before this frame whose answer jumped (it flipped to
+       another bend at the edge of its reach) takes the turn it may; where that no longer holds
+       its foot it lets go and steps (solve_pose), as long as half the feet stay planted. A leg
+       that has just planted takes the pose that holds its foot */
+    double limited[SC_MAX_LEG_JOINTS];
+    sc_vec3 limited_end;
+    int may_release = (anchored_count(c) - 1) * 2 >= c->model->leg_count;
+    int planted = c->legs[i].state == SC_LEG_STANCE;
+    if ((!planted || (may_release && !c->legs[i].just_planted)) &&
+        rate_limited(c, env, i, &parent_pos, &parent_rot, angles, limited, &limited_end)) {
+        memcpy(angles, limited, sizeof(double) * (size_t)leg->info.joint_count);
+        result.end = limited_end;
+        result.error = v3_dist(limited_end, target);
     }
     c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
     c->legs[i].shortfall = v3_sub(target, result.end);
@@ -1283,6 +1406,7 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
             start_stride(c, env, i, position, rotation,
                          m->attributes.init_duration * c->time_scale);
         }
+        c->legs[i].just_planted = 0;
         for (int j = 0; j < leg->info.joint_count; j++) {
             sc_quat q = quat_axis_angle(leg->joints[j].axis_bone, c->legs[i].angles[j]);
             double *out = c->bone_rotations + 4 * leg->joints[j].bone;

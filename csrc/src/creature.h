@@ -32,6 +32,7 @@ typedef struct sc_leg_sim {
     double phase;      /* elapsed / duration now, or at the strike that anchored the leg */
     int touched;       /* struck early: resting on touch_point until the swing may end */
     double touch_wait; /* seconds resting there so far */
+    int just_planted;  /* anchored since the last pose was solved */
     sc_vec3 touch_point, touch_normal;
     int search_probe; /* search reflex: probes tried so far */
     /* the surface the foot stands on */
@@ -68,9 +69,11 @@ typedef struct sc_creature {
     double step_duration; /* current full stride path duration, seconds */
     double foot_radius;
     double mass;
-    sc_vec3 target_up;   /* orientation module: up the anchored feet ask for */
-    sc_vec3 heading;     /* the last steering direction on the surface */
-    int orient_accurate; /* 1 when the last update used the weighted plane fit */
+    sc_vec3 target_up;    /* orientation module: up the anchored feet ask for */
+    sc_vec3 ahead_normal; /* a surface across the way ahead, within the front legs' reach */
+    double ahead_share;   /* how near it is: 1 at the body, 0 at the reach or with none */
+    sc_vec3 heading;      /* the last steering direction on the surface */
+    int orient_accurate;  /* 1 when the last update used the weighted plane fit */
     sc_orient_mode orient_mode;
     double orient_swing_period;  /* seconds between updates while a leg swings; 0: none */
     double orient_clock;         /* seconds since the last update while a leg swings */

@@ -84,6 +84,42 @@ typedef struct crossing {
     uint64_t hash;
 } crossing;
 
+/* one creature alone on the ground: its root position after frames, or its first frame past
+   x = 0 when frames is negative (then returned in *frame) */
+static sc_vec3 walk_alone(sc_model *model, sc_vec3 start, double heading_deg, sc_vec3 goal,
+                          uint64_t seed, int frames, int *frame)
+{
+    char err[512];
+    sc_vec3 at = start;
+    test_mesh ground = test_flat_ground(3);
+    sc_world *w = test_world(&ground, 4);
+    test_mesh_free(&ground);
+    if (!w)
+        return at;
+    sc_creature_def d = sc_default_creature_def();
+    d.position = start;
+    d.heading_deg = heading_deg;
+    d.seed = seed;
+    int id = -1;
+    sc_steering s = {SC_STEER_GOAL, {0, 0, 0}, goal, 0, 0.05};
+    if (sc_world_add_creature(w, model, &d, &id, err, sizeof err) == SC_OK &&
+        sc_world_set_steering(w, id, &s, err, sizeof err) == SC_OK) {
+        for (int f = 0; f < (frames < 0 ? FRAMES : frames); f++) {
+            if (sc_world_step(w, 1.0 / 60, err, sizeof err) != SC_OK)
+                break;
+            sc_creature_output out = {0};
+            sc_world_read_creature(w, id, &out);
+            at = (sc_vec3){out.root_position[0], out.root_position[1], out.root_position[2]};
+            if (frames < 0 && at.x >= 0) {
+                *frame = f;
+                break;
+            }
+        }
+    }
+    sc_world_free(w);
+    return at;
+}
+
 static crossing cross_paths(sc_model *model, int head_on)
 {
     char err[512];
@@ -94,13 +130,18 @@ static crossing cross_paths(sc_model *model, int head_on)
     if (!w)
         return r;
     /* A walks +x; B walks -x toward it, 2 mm to the side, so that their bodies meet head on; or
-       B walks +y from a start chosen so that it reaches A's path just as A does (their gaits
-       both step at the pace their strides allow) */
+       B walks +y from a start chosen so that it reaches A's path just as A does: each walked
+       alone first, B is moved back by where it had got when A crossed x = 0 (the ground is flat,
+       so a walk moved along it stays the same walk) */
     sc_vec3 starts[2] = {{-0.6, 0, 0.05}, {0.6, -0.002, 0.05}};
     sc_vec3 goals[2] = {{0.6, 0, 0}, {-0.6, -0.002, 0}};
     double headings[2] = {0, 180};
     if (!head_on) {
-        starts[1] = (sc_vec3){0, -0.545, 0.05};
+        int a_crosses = FRAMES;
+        walk_alone(model, starts[0], headings[0], goals[0], 7, -1, &a_crosses);
+        sc_vec3 b_then = walk_alone(model, (sc_vec3){0, -0.6, 0.05}, 90, (sc_vec3){0, 0.6, 0}, 8,
+                                    a_crosses, NULL);
+        starts[1] = (sc_vec3){0, -0.6 - b_then.y, 0.05};
         goals[1] = (sc_vec3){0, 0.6, 0};
         headings[1] = 90;
     }

@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xe0a30b453e402268ULL},
-    {"Clang-Debug", 0xe0a30b453e402268ULL},
+    {"GNU-Release", 0x041ab65bda183047ULL},
+    {"Clang-Debug", 0x041ab65bda183047ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
