@@ -180,7 +180,7 @@ static void anchor(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 
     sim->search_probe = 0;
     sc_physics_set_position(env->physics, sim->body, v3_madd(point, normal, c->foot_radius));
     sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
-    sc_physics_set_kinematic(env->physics, sim->body, 1);
+    sc_physics_set_held(env->physics, sim->body, 1);
 }
 
 sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creature_def *def,
@@ -254,7 +254,7 @@ sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creat
         sc_vec3 rest = v3_add(
             position, quat_rotate(rotation, v3_scale(model->legs[i].rest_foot_body, c->scale)));
         double length = model->legs[i].info.length * c->scale;
-        sim->body = sc_physics_add_sphere_body(env->physics, 0.01 * c->mass, c->foot_radius, rest);
+        sim->body = sc_physics_add_node(env->physics, rest);
         if (c->body < 0 || sim->body < 0) {
             sc_creature_release(c);
             return sc_fail(SC_ERR_INVALID, err, err_len, "world is full: raise max_creatures");
@@ -596,7 +596,7 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     sim->state = SC_LEG_SWING;
     sim->pending = 0;
     sim->search_probe = 0;
-    sc_physics_set_kinematic(env->physics, sim->body, 0);
+    sc_physics_set_held(env->physics, sim->body, 0);
 }
 
 void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
@@ -1066,7 +1066,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             sim->state = SC_LEG_SEARCH;
             sim->search_probe = 0;
             sim->prop = -1;
-            sc_physics_set_kinematic(env->physics, sim->body, 0);
+            sc_physics_set_held(env->physics, sim->body, 0);
             sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
         }
         return;

@@ -14,7 +14,7 @@
 typedef struct sc_leg_sim {
     sc_leg_state state;
     int flags;
-    int body;          /* physics handle of the target-node sphere */
+    int body;          /* physics handle of the target node (a sphere of foot_radius) */
     int pending;       /* the gait or a reflex asked this leg to step */
     int unreachable;   /* the last IK solve could not put the foot on its target */
     sc_vec3 shortfall; /* target minus the foot the last IK solve reached, world */

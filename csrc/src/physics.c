@@ -37,6 +37,14 @@ typedef struct physics_prop {
     physics_mesh mesh; /* a static mesh prop's trimesh */
 } physics_prop;
 
+/* a target node: a point a stride drives with a velocity, or holds still while its foot is
+   anchored; it has no mass that matters, no gravity and no collision, so it moves here rather
+   than in ODE, where each one was an island of its own and cost most of the quick step */
+typedef struct physics_node {
+    sc_vec3 position, velocity;
+    int held;
+} physics_node;
+
 /* a box hull in ODE's convex form: planes, points and polygons stay alive with the geom */
 typedef struct physics_hull {
     dReal planes[6 * 4];
@@ -50,8 +58,9 @@ struct sc_physics {
     dJointGroupID contacts;
     int body_capacity;
     int body_count;
-    dBodyID *bodies;
-    dGeomID *geoms;            /* a hull body's collision geom, NULL for target-node spheres */
+    dBodyID *bodies;           /* a hull body, NULL for a target node */
+    physics_node *nodes;       /* a target node's state, by handle */
+    dGeomID *geoms;            /* a hull body's collision geom, NULL for target nodes */
     dGeomID *boxes;            /* a hull body's box for hull-vs-hull contacts, off by default */
     physics_hull *hulls;       /* one per body slot, used by hull bodies */
     unsigned long random_seed; /* this world's state of ODE's solver randomisation */
@@ -110,11 +119,13 @@ sc_status sc_physics_create(sc_vec3 gravity, int max_bodies, sc_physics **out, c
     if (!p)
         return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory creating the physics world");
     p->bodies = calloc((size_t)max_bodies, sizeof(dBodyID));
+    p->nodes = calloc((size_t)max_bodies, sizeof(physics_node));
     p->geoms = calloc((size_t)max_bodies, sizeof(dGeomID));
     p->hulls = calloc((size_t)max_bodies, sizeof(physics_hull));
     p->boxes = calloc((size_t)max_bodies, sizeof(dGeomID));
-    if (!p->bodies || !p->geoms || !p->hulls || !p->boxes) {
+    if (!p->bodies || !p->nodes || !p->geoms || !p->hulls || !p->boxes) {
         free(p->bodies);
+        free(p->nodes);
         free(p->geoms);
         free(p->hulls);
         free(p->boxes);
@@ -196,28 +207,17 @@ static void build_box_hull(physics_hull *h, sc_vec3 lo, sc_vec3 hi)
     }
 }
 
-static int new_body(sc_physics *p, double mass_total, int sphere, double radius, sc_vec3 size)
-{
-    if (p->body_count >= p->body_capacity)
-        return -1;
-    dBodyID b = dBodyCreate(p->world);
-    dMass mass;
-    if (sphere)
-        dMassSetSphereTotal(&mass, mass_total, radius);
-    else
-        dMassSetBoxTotal(&mass, mass_total, size.x, size.y, size.z);
-    dBodySetMass(b, &mass);
-    p->bodies[p->body_count] = b;
-    return p->body_count++;
-}
-
 int sc_physics_add_hull_body(sc_physics *p, double mass, sc_vec3 lo, sc_vec3 hi, sc_vec3 position,
                              sc_quat rotation)
 {
-    int handle = new_body(p, mass, 0, 0, v3_sub(hi, lo));
-    if (handle < 0)
+    if (p->body_count >= p->body_capacity)
         return -1;
-    dBodyID b = p->bodies[handle];
+    int handle = p->body_count++;
+    dBodyID b = dBodyCreate(p->world);
+    dMass box_mass;
+    dMassSetBoxTotal(&box_mass, mass, hi.x - lo.x, hi.y - lo.y, hi.z - lo.z);
+    dBodySetMass(b, &box_mass);
+    p->bodies[handle] = b;
     physics_hull *h = &p->hulls[handle];
     build_box_hull(h, lo, hi);
     dGeomID g = dCreateConvex(p->space, h->planes, 6, h->points, 8, h->polygons);
@@ -241,15 +241,15 @@ int sc_physics_add_hull_body(sc_physics *p, double mass, sc_vec3 lo, sc_vec3 hi,
     return handle;
 }
 
-int sc_physics_add_sphere_body(sc_physics *p, double mass, double radius, sc_vec3 position)
+int sc_physics_add_node(sc_physics *p, sc_vec3 position)
 {
-    int handle = new_body(p, mass, 1, radius, v3(0, 0, 0));
-    if (handle < 0)
+    if (p->body_count >= p->body_capacity)
         return -1;
-    dBodyID b = p->bodies[handle];
-    dBodySetPosition(b, position.x, position.y, position.z);
-    dBodySetGravityMode(b, 0);
-    dBodySetAutoDisableFlag(b, 0);
+    int handle = p->body_count++;
+    physics_node *n = &p->nodes[handle];
+    n->position = position;
+    n->velocity = v3(0, 0, 0);
+    n->held = 0;
     return handle;
 }
 
@@ -284,20 +284,15 @@ void sc_physics_set_hull_contacts(sc_physics *p, int body, int on, double margin
         dGeomDisable(g);
 }
 
-void sc_physics_set_kinematic(sc_physics *p, int body, int kinematic)
+void sc_physics_set_held(sc_physics *p, int node, int held)
 {
-    /* an anchored body does not move at all: disabled, the stepper skips it */
-    if (kinematic) {
-        dBodySetKinematic(p->bodies[body]);
-        dBodyDisable(p->bodies[body]);
-    } else {
-        dBodyEnable(p->bodies[body]);
-        dBodySetDynamic(p->bodies[body]);
-    }
+    p->nodes[node].held = held;
 }
 
 sc_vec3 sc_physics_position(const sc_physics *p, int body)
 {
+    if (!p->bodies[body])
+        return p->nodes[body].position;
     const dReal *v = dBodyGetPosition(p->bodies[body]);
     return v3(v[0], v[1], v[2]);
 }
@@ -310,6 +305,8 @@ sc_quat sc_physics_rotation(const sc_physics *p, int body)
 
 sc_vec3 sc_physics_velocity(const sc_physics *p, int body)
 {
+    if (!p->bodies[body])
+        return p->nodes[body].velocity;
     const dReal *v = dBodyGetLinearVel(p->bodies[body]);
     return v3(v[0], v[1], v[2]);
 }
@@ -322,11 +319,19 @@ sc_vec3 sc_physics_angular_velocity(const sc_physics *p, int body)
 
 void sc_physics_set_position(sc_physics *p, int body, sc_vec3 v)
 {
+    if (!p->bodies[body]) {
+        p->nodes[body].position = v;
+        return;
+    }
     dBodySetPosition(p->bodies[body], v.x, v.y, v.z);
 }
 
 void sc_physics_set_velocity(sc_physics *p, int body, sc_vec3 v)
 {
+    if (!p->bodies[body]) {
+        p->nodes[body].velocity = v;
+        return;
+    }
     dBodySetLinearVel(p->bodies[body], v.x, v.y, v.z);
 }
 
@@ -425,6 +430,16 @@ int sc_physics_step(sc_physics *p, double dt)
     dSpaceCollide(p->space, p, near_callback);
     dWorldQuickStep(p->world, dt);
     dJointGroupEmpty(p->contacts);
+    /* the nodes that are not held move on as ODE moved a body without forces: the velocity
+       gains dt * 0 / mass (which makes a -0 component +0), then the position gains dt * v */
+    for (int i = 0; i < p->body_count; i++) {
+        physics_node *n = &p->nodes[i];
+        if (p->bodies[i] || n->held)
+            continue;
+        n->velocity = v3(n->velocity.x + 0.0, n->velocity.y + 0.0, n->velocity.z + 0.0);
+        n->position = v3(n->position.x + dt * n->velocity.x, n->position.y + dt * n->velocity.y,
+                         n->position.z + dt * n->velocity.z);
+    }
     p->random_seed = dRandGetSeed();
     ode_guard = outer;
     return 1;
@@ -458,6 +473,7 @@ void sc_physics_free(sc_physics *p)
     dSpaceDestroy(p->space);
     dWorldDestroy(p->world);
     free(p->bodies);
+    free(p->nodes);
     free(p->geoms);
     free(p->hulls);
     free(p->boxes);

@@ -1,5 +1,5 @@
-/* Private adapter over ODE: rigid bodies (creature hulls, target-node spheres) and static meshes.
- */
+/* Private adapter over ODE: rigid bodies (creature hulls, props), static meshes and the target
+   nodes of the legs. */
 #ifndef SCUTTLE_PHYSICS_H
 #define SCUTTLE_PHYSICS_H
 
@@ -22,8 +22,9 @@ sc_status sc_physics_add_static_mesh(sc_physics *physics, const double *position
 int sc_physics_add_hull_body(sc_physics *physics, double mass, sc_vec3 lo, sc_vec3 hi,
                              sc_vec3 position, sc_quat rotation);
 
-/* adds a target-node sphere body (no gravity, no environment collision); returns its handle */
-int sc_physics_add_sphere_body(sc_physics *physics, double mass, double radius, sc_vec3 position);
+/* adds a target node at position: a point that moves with the velocity it is given (no mass, no
+ * gravity, no collision); returns its handle */
+int sc_physics_add_node(sc_physics *physics, sc_vec3 position);
 
 /* turns a hull body's contacts on or off (off while nothing is near it, to skip the narrow phase)
  */
@@ -33,8 +34,8 @@ void sc_physics_set_colliding(sc_physics *physics, int body, int colliding);
  * on, its box is grown by margin on every side */
 void sc_physics_set_hull_contacts(sc_physics *physics, int body, int on, double margin);
 
-/* makes a body kinematic (anchored, moved only by the caller) or dynamic again */
-void sc_physics_set_kinematic(sc_physics *physics, int body, int kinematic);
+/* holds a target node still (its foot anchored, moved only by the caller) or lets it move again */
+void sc_physics_set_held(sc_physics *physics, int node, int held);
 
 sc_vec3 sc_physics_position(const sc_physics *physics, int body);
 sc_quat sc_physics_rotation(const sc_physics *physics, int body);
