@@ -63,14 +63,8 @@ sc_prop_def sc_default_prop_def(void)
 
 sc_material_def sc_default_material_def(void)
 {
-    sc_material_def def;
-    memset(&def, 0, sizeof def);
-    strcpy(def.name, "default");
-    def.friction = 0.8;
-    def.restitution = 0;
-    def.adhesion = 1000;
-    def.slip_angle_deg = 180;
-    def.dust = 0;
+    /* a constant, not filled in on each call: the feet read its adhesion every substep */
+    static const sc_material_def def = {"default", 0.8, 0, 1000, 180, 0};
     return def;
 }
 
