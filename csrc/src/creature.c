@@ -1179,7 +1179,7 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     {
         sc_vec3 points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
         int count =
-            sc_ik_leg_points(c->model, i, &parent_pos, &parent_rot, c->scale, angles, points);
+            sc_ik_result_points(c->model, i, &parent_pos, &parent_rot, c->scale, &result, points);
         if (segments_enter_surface(env, points, count, 2 * c->foot_radius, &hit, &hit_normal)) {
             double retry[SC_MAX_LEG_JOINTS];
             memcpy(retry, angles, sizeof retry);
@@ -1189,8 +1189,8 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
             sc_ik_result again;
             sc_ik_solve_leg(c->model, i, &parent_pos, &parent_rot, c->scale, &target, &around,
                             retry, &again);
-            count =
-                sc_ik_leg_points(c->model, i, &parent_pos, &parent_rot, c->scale, retry, points);
+            count = sc_ik_result_points(c->model, i, &parent_pos, &parent_rot, c->scale, &again,
+                                        points);
             int holds =
                 c->legs[i].state != SC_LEG_STANCE ||
                 again.error <= fmax(result.error, RELEASE_SHARE * leg->info.length * c->scale);

@@ -148,6 +148,17 @@ int sc_ik_leg_points(const sc_model *model, int leg, const sc_vec3 *parent_posit
     return n + 1;
 }
 
+int sc_ik_result_points(const sc_model *model, int leg, const sc_vec3 *parent_position,
+                        const sc_quat *parent_rotation, double scale, const sc_ik_result *result,
+                        sc_vec3 *out_points)
+{
+    int n = model->legs[leg].info.joint_count;
+    for (int j = 0; j < n; j++)
+        out_points[j] = to_world(result->joints[j], *parent_position, *parent_rotation, scale);
+    out_points[n] = result->end;
+    return n + 1;
+}
+
 /* the inverse of the 3x3 matrix a by its adjugate; returns 0 when singular */
 static int invert3(const double a[3][3], double inv[3][3])
 {
@@ -273,11 +284,13 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
             double settled[SC_MAX_LEG_JOINTS];
             memcpy(settled, angles, sizeof settled);
             sc_vec3 onto = v3_madd(result.end, task.floor_normal, below);
-            sc_vec3 now = solve_from(&task, onto, settled).end;
+            sc_ik_result there = solve_from(&task, onto, settled);
+            sc_vec3 now = there.end;
             if (below_floor(&task, now) < below) {
                 memcpy(angles, settled, sizeof settled);
                 result.error = v3_dist(now, task.target);
                 result.end = now;
+                memcpy(result.joints, there.joints, sizeof result.joints);
             }
         }
     }
@@ -311,8 +324,9 @@ static sc_ik_result solve_from(const ik_task *task, sc_vec3 target, double *angl
     /* the best iterate so far by distance plus floor depth */
     double best_angles[SC_MAX_LEG_JOINTS], best_residual = distance + depth;
     double best_distance = distance;
-    sc_vec3 best_end = end;
+    sc_vec3 best_end = end, best_joints[SC_MAX_LEG_JOINTS];
     memcpy(best_angles, angles, sizeof(double) * (size_t)n);
+    memcpy(best_joints, joint_pos, sizeof(sc_vec3) * (size_t)n);
     int iteration = 0, stalled = 0, converged = distance <= tolerance && depth <= tolerance;
     for (; iteration < def->max_iterations && !converged; iteration++) {
         /* jacobian columns; a joint held at a limit and pushed further drops out */
@@ -400,6 +414,7 @@ static sc_ik_result solve_from(const ik_task *task, sc_vec3 target, double *angl
             best_distance = distance;
             best_end = end;
             memcpy(best_angles, angles, sizeof(double) * (size_t)n);
+            memcpy(best_joints, joint_pos, sizeof(sc_vec3) * (size_t)n);
         }
         if (stalled >= 3)
             break;
@@ -407,9 +422,11 @@ static sc_ik_result solve_from(const ik_task *task, sc_vec3 target, double *angl
     sc_ik_result result = {0};
     if (!converged) {
         memcpy(angles, best_angles, sizeof(double) * (size_t)n);
+        memcpy(joint_pos, best_joints, sizeof(sc_vec3) * (size_t)n);
         distance = best_distance;
         end = best_end;
     }
+    memcpy(result.joints, joint_pos, sizeof(sc_vec3) * (size_t)n);
     result.error = distance;
     result.end = end;
     result.iterations = iteration;

@@ -32,7 +32,8 @@ typedef struct sc_ik_result {
     double error; /* distance from end effector to target, metres */
     sc_vec3 end;  /* where the end effector got, world */
     int iterations;
-    int at_limit; /* number of joints held at a limit */
+    int at_limit;                      /* number of joints held at a limit */
+    sc_vec3 joints[SC_MAX_LEG_JOINTS]; /* where the joints got, in the parent's frame, rig units */
 } sc_ik_result;
 
 /** Solves leg so its end effector reaches target; parent_* is the world transform of the coxa's
@@ -51,6 +52,13 @@ sc_vec3 sc_ik_leg_end(const sc_model *model, int leg, const sc_vec3 *parent_posi
 int sc_ik_leg_points(const sc_model *model, int leg, const sc_vec3 *parent_position,
                      const sc_quat *parent_rotation, double scale, const double *angles,
                      sc_vec3 *out_points);
+
+/** Writes the world positions of the joints of a solve's answer, then its end effector, as
+    sc_ik_leg_points does for the angles it answered (without solving the chain again); returns
+    their number (joint_count + 1). */
+int sc_ik_result_points(const sc_model *model, int leg, const sc_vec3 *parent_position,
+                        const sc_quat *parent_rotation, double scale, const sc_ik_result *result,
+                        sc_vec3 *out_points);
 
 #ifdef __cplusplus
 }
