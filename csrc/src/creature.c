@@ -184,7 +184,7 @@ static void anchor(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 
     sim->search_probe = 0;
     sc_physics_set_position(env->physics, sim->body, v3_madd(point, normal, c->foot_radius));
     sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
-    sc_physics_set_kinematic(env->physics, sim->body, 1);
+    sc_physics_set_held(env->physics, sim->body, 1);
 }
 
 sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creature_def *def,
@@ -258,7 +258,7 @@ sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creat
         sc_vec3 rest = v3_add(
             position, quat_rotate(rotation, v3_scale(model->legs[i].rest_foot_body, c->scale)));
         double length = model->legs[i].info.length * c->scale;
-        sim->body = sc_physics_add_sphere_body(env->physics, 0.01 * c->mass, c->foot_radius, rest);
+        sim->body = sc_physics_add_node(env->physics, rest);
         if (c->body < 0 || sim->body < 0) {
             sc_creature_release(c);
             return sc_fail(SC_ERR_INVALID, err, err_len, "world is full: raise max_creatures");
@@ -600,7 +600,7 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     sim->state = SC_LEG_SWING;
     sim->pending = 0;
     sim->search_probe = 0;
-    sc_physics_set_kinematic(env->physics, sim->body, 0);
+    sc_physics_set_held(env->physics, sim->body, 0);
 }
 
 /* the body looks ahead, as far as its front legs reach, for a surface across its way: a wall or
@@ -1172,7 +1172,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             sim->search_probe = 0;
             sim->touched = 0;
             sim->prop = -1;
-            sc_physics_set_kinematic(env->physics, sim->body, 0);
+            sc_physics_set_held(env->physics, sim->body, 0);
             sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
         }
         return;
@@ -1311,7 +1311,7 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     {
         sc_vec3 points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
         int count =
-            sc_ik_leg_points(c->model, i, &parent_pos, &parent_rot, c->scale, angles, points);
+            sc_ik_result_points(c->model, i, &parent_pos, &parent_rot, c->scale, &result, points);
         if (segments_enter_surface(env, points, count, 2 * c->foot_radius, &hit, &hit_normal)) {
             double retry[SC_MAX_LEG_JOINTS];
             memcpy(retry, angles, sizeof retry);
@@ -1321,8 +1321,8 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
             sc_ik_result again;
             sc_ik_solve_leg(c->model, i, &parent_pos, &parent_rot, c->scale, &target, &around,
                             retry, &again);
-            count =
-                sc_ik_leg_points(c->model, i, &parent_pos, &parent_rot, c->scale, retry, points);
+            count = sc_ik_result_points(c->model, i, &parent_pos, &parent_rot, c->scale, &again,
+                                        points);
             int holds =
                 c->legs[i].state != SC_LEG_STANCE ||
                 again.error <= fmax(result.error, RELEASE_SHARE * leg->info.length * c->scale);
