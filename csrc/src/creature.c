@@ -1307,7 +1307,8 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     }
     /* a leg whose segments pass through a surface (a wall beside the foot, an edge under the
        knee) solves again with its joints kept above that surface; a planted one only if its foot
-       still holds */
+       still holds, and if it does not, the leg counts as one that cannot reach (it steps) */
+    int cuts_through = 0;
     {
         sc_vec3 points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
         int count =
@@ -1330,6 +1331,20 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
                                                  &hit_normal)) {
                 memcpy(angles, retry, sizeof retry);
                 result = again;
+            } else if (c->legs[i].state == SC_LEG_STANCE) {
+                cuts_through = 1;
+            } else {
+                /* a leg in the air that finds no pose clear of the surface keeps last frame's,
+                   if that one is clear */
+                const double *before = c->legs[i].previous_angles;
+                count = sc_ik_leg_points(c->model, i, &parent_pos, &parent_rot, c->scale, before,
+                                         points);
+                if (!segments_enter_surface(env, points, count, 2 * c->foot_radius, &hit,
+                                            &hit_normal)) {
+                    memcpy(angles, before, sizeof(double) * (size_t)leg->info.joint_count);
+                    result.end = points[count - 1];
+                    result.error = v3_dist(result.end, target);
+                }
             }
         }
     }
@@ -1348,7 +1363,8 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         result.end = limited_end;
         result.error = v3_dist(limited_end, target);
     }
-    c->legs[i].unreachable = result.error > UNREACHABLE_SHARE * leg->info.length * c->scale;
+    c->legs[i].unreachable =
+        result.error > UNREACHABLE_SHARE * leg->info.length * c->scale || cuts_through;
     c->legs[i].shortfall = v3_sub(target, result.end);
     c->legs[i].reached = result.end;
     return result.error;
