@@ -1227,8 +1227,8 @@ static int segments_enter_surface(const sc_creature_env *env, const sc_vec3 *poi
 }
 
 /* the pose of leg moved from its last frame's angles straight in joint space toward angles, as far
-   as MAX_JOINT_STEP allows; 1 with the pose and its end effector when angles turn some joint
-   faster than that and the limited pose keeps its segments out of surfaces */
+   as MAX_JOINT_STEP allows and its segments stay out of surfaces; 1 with the pose and its end
+   effector when angles turn some joint faster than that and such a pose exists */
 static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
                         const sc_vec3 *parent_pos, const sc_quat *parent_rot, const double *angles,
                         double *limited, sc_vec3 *end)
@@ -1240,15 +1240,22 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
         largest = fmax(largest, fabs(angles[j] - before[j]));
     if (largest <= MAX_JOINT_STEP)
         return 0;
-    double share = MAX_JOINT_STEP / largest;
-    for (int j = 0; j < leg->info.joint_count; j++)
-        limited[j] = before[j] + share * (angles[j] - before[j]);
-    sc_vec3 points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
-    int count = sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, limited, points);
-    if (segments_enter_surface(env, points, count, 2 * c->foot_radius, &hit, &hit_normal))
-        return 0;
-    *end = points[count - 1];
-    return 1;
+    /* as far as allowed, or where that takes a segment into a surface a shorter way, down to
+       staying put */
+    for (double share = MAX_JOINT_STEP / largest; share >= 0;
+         share = share > 0.1 ? 0.5 * share : -1) {
+        double step = share > 0.1 ? share : 0;
+        for (int j = 0; j < leg->info.joint_count; j++)
+            limited[j] = before[j] + step * (angles[j] - before[j]);
+        sc_vec3 points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
+        int count =
+            sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, limited, points);
+        if (!segments_enter_surface(env, points, count, 2 * c->foot_radius, &hit, &hit_normal)) {
+            *end = points[count - 1];
+            return 1;
+        }
+    }
+    return 0;
 }
 
 /* solves leg's IK for the body at position and rotation from a warm start; returns the error */
