@@ -451,19 +451,20 @@ static sc_vec3 path_point(const sc_leg_sim *sim, double phase, sc_vec3 up)
 static int path_blocked(const sc_creature *c, const sc_creature_env *env, const sc_leg_sim *sim,
                         sc_vec3 up, double until)
 {
-    const int samples = 10;
+    enum { samples = 10 };
+    sc_vec3 from[samples], dir[samples];
+    double length[samples];
     sc_vec3 a = path_point(sim, 0.0, up);
-    for (int k = 1; k <= samples; k++) {
-        sc_vec3 b = path_point(sim, until * k / samples, up);
+    for (int k = 0; k < samples; k++) {
+        sc_vec3 b = path_point(sim, until * (k + 1) / samples, up);
         sc_vec3 d = v3_sub(b, a);
         double l = v3_len(d);
-        double t;
-        if (l > 1e-12 &&
-            sc_query_raycast(env->query, a, v3_scale(d, 1.0 / l), l + c->foot_radius, &t, NULL))
-            return 1;
+        from[k] = a;
+        dir[k] = l > 1e-12 ? v3_scale(d, 1.0 / l) : v3(0, 0, 1);
+        length[k] = l > 1e-12 ? l + c->foot_radius : 0;
         a = b;
     }
-    return 0;
+    return sc_query_any_hit(env->query, samples, from, dir, length);
 }
 
 /* the length of a stride's path, summed over short chords */
@@ -1210,16 +1211,24 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
 static int segments_enter_surface(const sc_creature_env *env, const sc_vec3 *points, int count,
                                   double margin, sc_vec3 *hit, sc_vec3 *normal)
 {
-    for (int k = 0; k + 1 < count; k++) {
+    /* the segments' rays go out together */
+    sc_vec3 dirs[SC_MAX_LEG_JOINTS], normals[SC_MAX_LEG_JOINTS];
+    double until[SC_MAX_LEG_JOINTS], t[SC_MAX_LEG_JOINTS];
+    int found[SC_MAX_LEG_JOINTS];
+    int segments = count - 1 < SC_MAX_LEG_JOINTS ? count - 1 : SC_MAX_LEG_JOINTS;
+    if (segments < 1)
+        return 0;
+    for (int k = 0; k < segments; k++) {
         sc_vec3 d = v3_sub(points[k + 1], points[k]);
-        double length = v3_len(d), t;
-        double until = k + 2 == count ? length - margin : length;
-        if (until <= 0 || length < 1e-12)
-            continue;
-        sc_vec3 dir = v3_scale(d, 1.0 / length);
-        if (sc_query_raycast(env->query, points[k], dir, until, &t, normal) &&
-            v3_dot(*normal, dir) < 0) {
-            *hit = v3_madd(points[k], dir, t);
+        double length = v3_len(d);
+        until[k] = length < 1e-12 ? 0 : (k + 2 == count ? length - margin : length);
+        dirs[k] = length < 1e-12 ? v3(0, 0, 1) : v3_scale(d, 1.0 / length);
+    }
+    sc_query_raycast_many(env->query, segments, points, dirs, until, found, t, normals);
+    for (int k = 0; k < segments; k++) {
+        if (found[k] && v3_dot(normals[k], dirs[k]) < 0) {
+            *hit = v3_madd(points[k], dirs[k], t[k]);
+            *normal = normals[k];
             return 1;
         }
     }

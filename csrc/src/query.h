@@ -51,6 +51,17 @@ int sc_query_update(sc_query *query);
 int sc_query_raycast_hit(const sc_query *query, sc_vec3 origin, sc_vec3 dir, double max_t,
                          double *out_t, sc_vec3 *out_normal, sc_query_hit *out_hit);
 
+/* the first hits of count rays cast together (Embree's packets of 8): out_found[k] tells whether
+ * ray k (origins[k] + t * dirs[k], t in [0, max_t[k]]) hit, with its t and the normal facing its
+ * origin */
+void sc_query_raycast_many(const sc_query *query, int count, const sc_vec3 *origins,
+                           const sc_vec3 *dirs, const double *max_t, int *out_found, double *out_t,
+                           sc_vec3 *out_normal);
+
+/* whether any of count rays hits within its max_t (shadow rays, cast 8 at a time) */
+int sc_query_any_hit(const sc_query *query, int count, const sc_vec3 *origins, const sc_vec3 *dirs,
+                     const double *max_t);
+
 /* sc_query_nearest that also tells which mesh or prop was found */
 int sc_query_nearest_hit(const sc_query *query, sc_vec3 p, double max_distance, sc_vec3 *out_point,
                          sc_vec3 *out_normal, sc_query_hit *out_hit);
