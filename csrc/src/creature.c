@@ -723,6 +723,7 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
     for (int i = 0; i < n; i++) {
         sc_leg_sim *sim = &c->legs[i];
         sim->previous = sc_physics_position(env->physics, sim->body);
+        sim->way_clear = 0;
         if (sim->state != SC_LEG_SWING)
             continue;
         sim->unreachable = 0;
@@ -748,9 +749,11 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         if (distance > 1e-12) {
             sc_vec3 dir = v3_scale(move, 1.0 / distance);
             sc_query_hit hit = {-1, -1};
-            if (sc_query_raycast_hit(env->query, sim->previous, dir, distance + c->foot_radius, &t,
-                                     &n, &hit) &&
-                v3_dot(dir, n) < 0) {
+            int struck = sc_query_raycast_hit(env->query, sim->previous, dir,
+                                              distance + c->foot_radius, &t, &n, &hit);
+            sim->way_clear = !struck;
+            sim->clear_to = goal;
+            if (struck && v3_dot(dir, n) < 0) {
                 double into = -(distance + c->foot_radius - t) * v3_dot(dir, n);
                 goal = v3_madd(goal, n, into);
                 /* a foot swung into a loose prop kicks it: the leg pushes the prop's surface
@@ -925,13 +928,14 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         sc_orient_torque(c, rotation, omega, sc_physics_inertia(env->physics, c->body)));
 }
 
-/* the first surface the sphere meets moving from a to b; 1 with the contact and normal */
+/* the first surface the sphere meets moving from a to b; 1 with the contact and normal. A way
+   already cast free (way_clear) needs only the grazing check */
 static int sweep(const sc_creature *c, const sc_creature_env *env, sc_vec3 a, sc_vec3 b,
-                 sc_vec3 *point, sc_vec3 *normal)
+                 int way_clear, sc_vec3 *point, sc_vec3 *normal)
 {
     sc_vec3 motion = v3_sub(b, a);
     double distance = v3_len(motion);
-    if (distance > 1e-12) {
+    if (distance > 1e-12 && !way_clear) {
         sc_vec3 dir = v3_scale(motion, 1.0 / distance);
         double t;
         if (sc_query_raycast(env->query, a, dir, distance + c->foot_radius, &t, normal) &&
@@ -1040,7 +1044,9 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                     anchor(c, env, i, sim->touch_point, sim->touch_normal);
                     orient = 1;
                 }
-            } else if (sweep(c, env, sim->previous, now, &point, &normal) &&
+            } else if (sweep(c, env, sim->previous, now,
+                             sim->way_clear && v3_dist(now, sim->clear_to) < 1e-9, &point,
+                             &normal) &&
                        v3_dot(normal, v3_sub(coxa, point)) > 0 &&
                        !(sim->phase < 0.2 && v3_dist(point, sim->origin) < 3 * c->foot_radius)) {
                 int struck_prop, struck_material;

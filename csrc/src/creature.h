@@ -22,6 +22,8 @@ typedef struct sc_leg_sim {
     sc_vec3 contact;   /* last contact point (foot on the surface) */
     sc_vec3 normal;    /* surface normal there */
     sc_vec3 previous;  /* target centre before the current substep */
+    int way_clear;     /* the substep's way from previous to clear_to was cast and met nothing */
+    sc_vec3 clear_to;
     /* the current stride */
     sc_stride_path path;
     sc_vec3 origin;        /* target centre at lift-off */
