@@ -793,8 +793,8 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         whisker_contact *w = &c->whiskers[k];
         if (refresh) {
             sc_vec3 near_normal;
-            w->felt = sc_query_nearest(env->query, whisker, WHISKER_REACH_SHARE * target, &w->point,
-                                       &near_normal);
+            w->felt = sc_query_nearest_from(env->query, whisker, WHISKER_REACH_SHARE * target,
+                                            w->felt ? &w->point : NULL, &w->point, &near_normal);
             if (w->felt) {
                 sc_vec3 away = v3_sub(whisker, w->point);
                 w->dir = v3_len(away) > 1e-12 ? v3_norm(away) : near_normal;

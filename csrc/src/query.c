@@ -560,3 +560,18 @@ int sc_query_nearest(const sc_query *q, sc_vec3 p, double max_distance, sc_vec3 
 {
     return sc_query_nearest_hit(q, p, max_distance, out_point, out_normal, NULL);
 }
+
+int sc_query_nearest_from(const sc_query *q, sc_vec3 p, double max_distance, const sc_vec3 *seen,
+                          sc_vec3 *out_point, sc_vec3 *out_normal)
+{
+    /* the nearest point is no farther than a surface point seen before: a small sphere first,
+       the whole reach only where that point has gone (a prop moved) */
+    if (seen) {
+        double bound = v3_dist(p, *seen) * (1.0 + 1e-6) + 1e-9;
+        if (bound < max_distance) {
+            if (sc_query_nearest_hit(q, p, bound, out_point, out_normal, NULL))
+                return 1;
+        }
+    }
+    return sc_query_nearest_hit(q, p, max_distance, out_point, out_normal, NULL);
+}

@@ -32,6 +32,11 @@ int sc_query_raycast(const sc_query *query, sc_vec3 origin, sc_vec3 dir, double 
 int sc_query_nearest(const sc_query *query, sc_vec3 p, double max_distance, sc_vec3 *out_point,
                      sc_vec3 *out_normal);
 
+/* sc_query_nearest that starts from the distance to seen, a surface point found before (or NULL):
+ * the same answer, faster when seen is close */
+int sc_query_nearest_from(const sc_query *query, sc_vec3 p, double max_distance,
+                          const sc_vec3 *seen, sc_vec3 *out_point, sc_vec3 *out_normal);
+
 /* adds a prop's shape in its own frame and instances it at position, rotation; the first call
  * reserves room for capacity props */
 sc_status sc_query_add_prop(sc_query *query, const double *positions, int vertex_count,
