@@ -75,7 +75,7 @@ sc_status sc_query_create(sc_query **out, char *err, size_t err_len)
     }
     q->scene = rtcNewScene(q->device);
     rtcSetSceneBuildQuality(q->scene, RTC_BUILD_QUALITY_HIGH);
-    rtcSetSceneFlags(q->scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneFlags(q->scene, RTC_SCENE_FLAG_NONE);
     *out = q;
     return SC_OK;
 }
@@ -172,7 +172,7 @@ sc_status sc_query_add_prop(sc_query *q, const double *positions, int vertex_cou
         q->props_scene = rtcNewScene(q->device);
         /* rebuilt whenever a prop moves: a fast build over few instances */
         rtcSetSceneBuildQuality(q->props_scene, RTC_BUILD_QUALITY_LOW);
-        rtcSetSceneFlags(q->props_scene, RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_ROBUST);
+        rtcSetSceneFlags(q->props_scene, RTC_SCENE_FLAG_DYNAMIC);
     }
     if (q->prop_count >= q->prop_capacity)
         return sc_fail(SC_ERR_INVALID, err, err_len, "more than %d props", q->prop_capacity);
