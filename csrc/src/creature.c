@@ -349,8 +349,9 @@ static int leg_reaches(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
     sc_quat parent_rot;
     leg_parent(c, leg, position, rotation, &parent_pos, &parent_rot);
     sc_ik_def def = sc_default_ik_def();
-    /* a quick check: the warm start and two fresh ones */
+    /* a quick check: the warm start and two fresh ones, each done once it is close enough */
     def.restarts = 3;
+    def.tolerance = UNREACHABLE_SHARE;
     def.use_floor = 1;
     def.floor_point = point;
     def.floor_normal = normal;
