@@ -1231,7 +1231,7 @@ static int segments_enter_surface(const sc_creature_env *env, const sc_vec3 *poi
         until[k] = length < 1e-12 ? 0 : (k + 2 == count ? length - margin : length);
         dirs[k] = length < 1e-12 ? v3(0, 0, 1) : v3_scale(d, 1.0 / length);
     }
-    sc_query_raycast_many(env->query, segments, points, dirs, until, found, t, normals);
+    sc_query_raycast_many(env->query, segments, points, dirs, until, found, t, normals, NULL);
     for (int k = 0; k < segments; k++) {
         if (found[k] && v3_dot(normals[k], dirs[k]) < 0) {
             *hit = v3_madd(points[k], dirs[k], t[k]);

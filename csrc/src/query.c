@@ -337,88 +337,128 @@ int sc_query_raycast(const sc_query *q, sc_vec3 origin, sc_vec3 dir, double max_
     return sc_query_raycast_hit(q, origin, dir, max_t, out_t, out_normal, NULL);
 }
 
-/* a packet of up to 8 rays for scene: ray k from origins[k] along dirs[k] to best[k]; rays with
-   no length left are masked out */
-static void fill_packet(struct RTCRayHit8 *rh, int *valid, int count, const sc_vec3 *origins,
-                        const sc_vec3 *dirs, const double *best)
-{
-    for (int k = 0; k < 8; k++) {
-        int used = k < count && best[k] > 0;
-        valid[k] = used ? -1 : 0;
-        sc_vec3 o = used ? origins[k] : v3(0, 0, 0), d = used ? dirs[k] : v3(0, 0, 1);
-        rh->ray.org_x[k] = (float)o.x;
-        rh->ray.org_y[k] = (float)o.y;
-        rh->ray.org_z[k] = (float)o.z;
-        rh->ray.dir_x[k] = (float)d.x;
-        rh->ray.dir_y[k] = (float)d.y;
-        rh->ray.dir_z[k] = (float)d.z;
-        rh->ray.tnear[k] = 0.0f;
-        rh->ray.tfar[k] = used ? (float)best[k] : 0.0f;
-        rh->ray.time[k] = 0.0f;
-        rh->ray.mask[k] = 0xFFFFFFFFu;
-        rh->ray.id[k] = 0;
-        rh->ray.flags[k] = 0;
-        rh->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-        rh->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-    }
-}
+/* lane k of a ray packet (struct RTCRayHit4 or RTCRayHit8): the ray from origin o along d up to
+   t_far, or an empty lane when t_far is not positive */
+#define PACKET_LANE(rh, valid, k, o, d, t_far)                                                     \
+    do {                                                                                           \
+        (valid)[k] = (t_far) > 0 ? -1 : 0;                                                         \
+        (rh).ray.org_x[k] = (float)(o).x;                                                          \
+        (rh).ray.org_y[k] = (float)(o).y;                                                          \
+        (rh).ray.org_z[k] = (float)(o).z;                                                          \
+        (rh).ray.dir_x[k] = (float)(d).x;                                                          \
+        (rh).ray.dir_y[k] = (float)(d).y;                                                          \
+        (rh).ray.dir_z[k] = (float)(d).z;                                                          \
+        (rh).ray.tnear[k] = 0.0f;                                                                  \
+        (rh).ray.tfar[k] = (t_far) > 0 ? (float)(t_far) : 0.0f;                                    \
+        (rh).ray.time[k] = 0.0f;                                                                   \
+        (rh).ray.mask[k] = 0xFFFFFFFFu;                                                            \
+        (rh).ray.id[k] = 0;                                                                        \
+        (rh).ray.flags[k] = 0;                                                                     \
+        (rh).hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;                                              \
+        (rh).hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;                                           \
+    } while (0)
 
-/* the first hits of up to 8 rays in scene closer than best[k]; updates best, normals and found
-   as cast does for one ray */
-static void cast8(const sc_query *q, RTCScene scene, int count, const sc_vec3 *origins,
-                  const sc_vec3 *dirs, double *best, sc_vec3 *normals, int *found)
+/* the hit of lane k of a packet that was cast, as cast reports one ray's: *t_out, *n_out (the
+   normal facing the ray's origin), *found_out and, unless NULL, *hit_out */
+#define PACKET_HIT(q, rh, k, dir, t_out, n_out, found_out, hit_out)                                \
+    do {                                                                                           \
+        sc_vec3 n_ = v3((rh).hit.Ng_x[k], (rh).hit.Ng_y[k], (rh).hit.Ng_z[k]);                     \
+        sc_query_hit hit_ = {(int)(rh).hit.geomID[k], -1};                                         \
+        if ((rh).hit.instID[0][k] != RTC_INVALID_GEOMETRY_ID) {                                    \
+            n_ = quat_rotate((q)->props[(rh).hit.instID[0][k]].rotation, n_);                      \
+            hit_.mesh = -1;                                                                        \
+            hit_.prop = (int)(rh).hit.instID[0][k];                                                \
+        }                                                                                          \
+        n_ = v3_norm(n_);                                                                          \
+        if (v3_dot(n_, dir) > 0)                                                                   \
+            n_ = v3_scale(n_, -1);                                                                 \
+        *(t_out) = (rh).ray.tfar[k];                                                               \
+        *(n_out) = n_;                                                                             \
+        *(found_out) = 1;                                                                          \
+        if (hit_out)                                                                               \
+            *(hit_out) = hit_;                                                                     \
+    } while (0)
+
+/* the first hits of up to 8 rays in scene closer than best[k]; updates best, normals, found and
+   hits (if not NULL) as cast does for one ray. Four rays or fewer go in a packet of 4, which
+   Embree traverses faster than a packet of 8 with lanes left empty */
+static void cast_packet(const sc_query *q, RTCScene scene, int count, const sc_vec3 *origins,
+                        const sc_vec3 *dirs, double *best, sc_vec3 *normals, int *found,
+                        sc_query_hit *hits)
 {
     struct RTCIntersectContext context;
     rtcInitIntersectContext(&context);
+    if (count <= 4) {
+        RTC_ALIGN(16) struct RTCRayHit4 rh;
+        int valid[4];
+        for (int k = 0; k < 4; k++)
+            PACKET_LANE(rh, valid, k, origins[k < count ? k : 0], dirs[k < count ? k : 0],
+                        k < count ? best[k] : 0);
+        rtcIntersect4(valid, scene, &context, &rh);
+        for (int k = 0; k < count; k++)
+            if (valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID)
+                PACKET_HIT(q, rh, k, dirs[k], &best[k], &normals[k], &found[k],
+                           hits ? &hits[k] : NULL);
+        return;
+    }
     RTC_ALIGN(32) struct RTCRayHit8 rh;
     int valid[8];
-    fill_packet(&rh, valid, count, origins, dirs, best);
+    for (int k = 0; k < 8; k++)
+        PACKET_LANE(rh, valid, k, origins[k < count ? k : 0], dirs[k < count ? k : 0],
+                    k < count ? best[k] : 0);
     rtcIntersect8(valid, scene, &context, &rh);
-    for (int k = 0; k < count; k++) {
-        if (!valid[k] || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID)
-            continue;
-        sc_vec3 n = v3(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]);
-        if (rh.hit.instID[0][k] != RTC_INVALID_GEOMETRY_ID)
-            n = quat_rotate(q->props[rh.hit.instID[0][k]].rotation, n);
-        n = v3_norm(n);
-        if (v3_dot(n, dirs[k]) > 0)
-            n = v3_scale(n, -1);
-        best[k] = rh.ray.tfar[k];
-        normals[k] = n;
-        found[k] = 1;
-    }
+    for (int k = 0; k < count; k++)
+        if (valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID)
+            PACKET_HIT(q, rh, k, dirs[k], &best[k], &normals[k], &found[k], hits ? &hits[k] : NULL);
 }
 
 void sc_query_raycast_many(const sc_query *q, int count, const sc_vec3 *origins,
                            const sc_vec3 *dirs, const double *max_t, int *out_found, double *out_t,
-                           sc_vec3 *out_normal)
+                           sc_vec3 *out_normal, sc_query_hit *out_hit)
 {
     for (int k = 0; k < count; k++) {
         out_found[k] = 0;
         out_t[k] = q->committed ? max_t[k] : 0;
         out_normal[k] = v3(0, 0, 1);
+        if (out_hit)
+            out_hit[k] = (sc_query_hit){-1, -1};
     }
     for (int first = 0; first < count; first += 8) {
         int chunk = count - first < 8 ? count - first : 8;
-        cast8(q, q->scene, chunk, origins + first, dirs + first, out_t + first, out_normal + first,
-              out_found + first);
+        sc_query_hit *hits = out_hit ? out_hit + first : NULL;
+        cast_packet(q, q->scene, chunk, origins + first, dirs + first, out_t + first,
+                    out_normal + first, out_found + first, hits);
         if (q->prop_count > 0)
-            cast8(q, q->props_scene, chunk, origins + first, dirs + first, out_t + first,
-                  out_normal + first, out_found + first);
+            cast_packet(q, q->props_scene, chunk, origins + first, dirs + first, out_t + first,
+                        out_normal + first, out_found + first, hits);
     }
 }
 
-/* whether any of up to 8 rays meets scene within its length: shadow rays, no hit to report */
-static int occluded8(RTCScene scene, int count, const sc_vec3 *origins, const sc_vec3 *dirs,
-                     const double *max_t)
+/* whether any of up to 8 rays meets scene within its length: shadow rays, in a packet of 4 when
+   they fit */
+static int occluded_packet(RTCScene scene, int count, const sc_vec3 *origins, const sc_vec3 *dirs,
+                           const double *max_t)
 {
     struct RTCIntersectContext context;
     rtcInitIntersectContext(&context);
+    int any = 0;
+    if (count <= 4) {
+        RTC_ALIGN(16) struct RTCRayHit4 rh;
+        int valid[4];
+        for (int k = 0; k < 4; k++)
+            PACKET_LANE(rh, valid, k, origins[k < count ? k : 0], dirs[k < count ? k : 0],
+                        k < count ? max_t[k] : 0);
+        rtcOccluded4(valid, scene, &context, &rh.ray);
+        for (int k = 0; k < count; k++)
+            any |= valid[k] && rh.ray.tfar[k] < 0;
+        return any;
+    }
     RTC_ALIGN(32) struct RTCRayHit8 rh;
     int valid[8];
-    fill_packet(&rh, valid, count, origins, dirs, max_t);
+    for (int k = 0; k < 8; k++)
+        PACKET_LANE(rh, valid, k, origins[k < count ? k : 0], dirs[k < count ? k : 0],
+                    k < count ? max_t[k] : 0);
     rtcOccluded8(valid, scene, &context, &rh.ray);
-    int any = 0;
     for (int k = 0; k < count; k++)
         any |= valid[k] && rh.ray.tfar[k] < 0;
     return any;
@@ -431,9 +471,9 @@ int sc_query_any_hit(const sc_query *q, int count, const sc_vec3 *origins, const
         return 0;
     for (int first = 0; first < count; first += 8) {
         int chunk = count - first < 8 ? count - first : 8;
-        if (occluded8(q->scene, chunk, origins + first, dirs + first, max_t + first) ||
+        if (occluded_packet(q->scene, chunk, origins + first, dirs + first, max_t + first) ||
             (q->prop_count > 0 &&
-             occluded8(q->props_scene, chunk, origins + first, dirs + first, max_t + first)))
+             occluded_packet(q->props_scene, chunk, origins + first, dirs + first, max_t + first)))
             return 1;
     }
     return 0;

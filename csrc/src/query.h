@@ -57,11 +57,11 @@ int sc_query_raycast_hit(const sc_query *query, sc_vec3 origin, sc_vec3 dir, dou
                          double *out_t, sc_vec3 *out_normal, sc_query_hit *out_hit);
 
 /* the first hits of count rays cast together (Embree's packets of 8): out_found[k] tells whether
- * ray k (origins[k] + t * dirs[k], t in [0, max_t[k]]) hit, with its t and the normal facing its
- * origin */
+ * ray k (origins[k] + t * dirs[k], t in [0, max_t[k]]) hit, with its t, the normal facing its
+ * origin and, unless out_hit is NULL, what it hit */
 void sc_query_raycast_many(const sc_query *query, int count, const sc_vec3 *origins,
                            const sc_vec3 *dirs, const double *max_t, int *out_found, double *out_t,
-                           sc_vec3 *out_normal);
+                           sc_vec3 *out_normal, sc_query_hit *out_hit);
 
 /* whether any of count rays hits within its max_t (shadow rays, cast 8 at a time) */
 int sc_query_any_hit(const sc_query *query, int count, const sc_vec3 *origins, const sc_vec3 *dirs,
