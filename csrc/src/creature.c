@@ -719,7 +719,29 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
                          walking ? c->step_duration : a->init_duration * c->time_scale);
     }
 
-    /* stride module: drive each swinging target node along its path */
+    /* stride module: drive each swinging target node along its path. The nodes' slide rays go out
+       together */
+    sc_vec3 goals[SC_MAX_LEGS], from[SC_MAX_LEGS], dirs[SC_MAX_LEGS], normals[SC_MAX_LEGS];
+    double distances[SC_MAX_LEGS], lengths[SC_MAX_LEGS], ts[SC_MAX_LEGS];
+    int found[SC_MAX_LEGS], slot[SC_MAX_LEGS], rays = 0;
+    sc_query_hit hits[SC_MAX_LEGS];
+    for (int i = 0; i < n; i++) {
+        sc_leg_sim *sim = &c->legs[i];
+        slot[i] = -1;
+        if (sim->state != SC_LEG_SWING || sim->slipping > 0 || sim->touched)
+            continue;
+        sc_vec3 previous = sc_physics_position(env->physics, sim->body);
+        goals[i] = path_point(sim, (sim->elapsed + dt) / sim->duration, up);
+        sc_vec3 move = v3_sub(goals[i], previous);
+        distances[i] = v3_len(move);
+        if (distances[i] <= 1e-12)
+            continue;
+        slot[i] = rays;
+        from[rays] = previous;
+        dirs[rays] = v3_scale(move, 1.0 / distances[i]);
+        lengths[rays++] = distances[i] + c->foot_radius;
+    }
+    sc_query_raycast_many(env->query, rays, from, dirs, lengths, found, ts, normals, hits);
     int swinging = 0;
     for (int i = 0; i < n; i++) {
         sc_leg_sim *sim = &c->legs[i];
@@ -741,20 +763,16 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
             sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
             continue;
         }
-        double next = (sim->elapsed + dt) / sim->duration;
-        sc_vec3 goal = path_point(sim, next, up);
+        sc_vec3 goal = goals[i];
         /* the node slides along a surface its path would enter, never through it */
-        sc_vec3 move = v3_sub(goal, sim->previous);
-        double distance = v3_len(move), t;
-        sc_vec3 n;
-        if (distance > 1e-12) {
-            sc_vec3 dir = v3_scale(move, 1.0 / distance);
-            sc_query_hit hit = {-1, -1};
-            int struck = sc_query_raycast_hit(env->query, sim->previous, dir,
-                                              distance + c->foot_radius, &t, &n, &hit);
-            sim->way_clear = !struck;
+        if (slot[i] >= 0) {
+            int k = slot[i];
+            sc_vec3 dir = dirs[k], n = normals[k];
+            double distance = distances[i], t = ts[k];
+            sc_query_hit hit = hits[k];
+            sim->way_clear = !found[k];
             sim->clear_to = goal;
-            if (struck && v3_dot(dir, n) < 0) {
+            if (found[k] && v3_dot(dir, n) < 0) {
                 double into = -(distance + c->foot_radius - t) * v3_dot(dir, n);
                 goal = v3_madd(goal, n, into);
                 /* a foot swung into a loose prop kicks it: the leg pushes the prop's surface
@@ -935,10 +953,9 @@ static int sweep(const sc_creature *c, const sc_creature_env *env, sc_vec3 a, sc
                  int way_clear, sc_vec3 *point, sc_vec3 *normal)
 {
     sc_vec3 motion = v3_sub(b, a);
-    double distance = v3_len(motion);
+    double distance = v3_len(motion), t;
     if (distance > 1e-12 && !way_clear) {
         sc_vec3 dir = v3_scale(motion, 1.0 / distance);
-        double t;
         if (sc_query_raycast(env->query, a, dir, distance + c->foot_radius, &t, normal) &&
             v3_dot(dir, *normal) < 0) {
             *point = v3_madd(a, dir, t);
