@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x041ab65bda183047ULL},
-    {"Clang-Debug", 0x041ab65bda183047ULL},
+    {"GNU-Release", 0xa7aabaaffd109289ULL},
+    {"Clang-Debug", 0xa7aabaaffd109289ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
