@@ -948,9 +948,10 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
 }
 
 /* the first surface the sphere meets moving from a to b; 1 with the contact and normal. A way
-   already cast free (way_clear) needs only the grazing check */
+   already cast free (way_clear) needs only the grazing check, and a sphere still at its lift-off
+   (leaving, where any graze would be the surface it left) not even that */
 static int sweep(const sc_creature *c, const sc_creature_env *env, sc_vec3 a, sc_vec3 b,
-                 int way_clear, sc_vec3 *point, sc_vec3 *normal)
+                 int way_clear, int leaving, sc_vec3 *point, sc_vec3 *normal)
 {
     sc_vec3 motion = v3_sub(b, a);
     double distance = v3_len(motion), t;
@@ -963,7 +964,7 @@ static int sweep(const sc_creature *c, const sc_creature_env *env, sc_vec3 a, sc
         }
     }
     /* grazing contact: the sphere overlaps a surface it moves into */
-    if (sc_query_nearest(env->query, b, c->foot_radius, point, normal) &&
+    if (!leaving && sc_query_nearest(env->query, b, c->foot_radius, point, normal) &&
         v3_dot(motion, *normal) < 0)
         return 1;
     return 0;
@@ -1063,8 +1064,9 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                     orient = 1;
                 }
             } else if (sweep(c, env, sim->previous, now,
-                             sim->way_clear && v3_dist(now, sim->clear_to) < 1e-9, &point,
-                             &normal) &&
+                             sim->way_clear && v3_dist(now, sim->clear_to) < 1e-9,
+                             sim->phase < 0.2 && v3_dist(now, sim->origin) < 1.9 * c->foot_radius,
+                             &point, &normal) &&
                        v3_dot(normal, v3_sub(coxa, point)) > 0 &&
                        !(sim->phase < 0.2 && v3_dist(point, sim->origin) < 3 * c->foot_radius)) {
                 int struck_prop, struck_material;
