@@ -349,8 +349,9 @@ static int leg_reaches(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
     sc_quat parent_rot;
     leg_parent(c, leg, position, rotation, &parent_pos, &parent_rot);
     sc_ik_def def = sc_default_ik_def();
-    /* a quick check: the warm start and two fresh ones */
+    /* a quick check: the warm start and two fresh ones, each done once it is close enough */
     def.restarts = 3;
+    def.tolerance = UNREACHABLE_SHARE;
     def.use_floor = 1;
     def.floor_point = point;
     def.floor_normal = normal;
@@ -451,19 +452,20 @@ static sc_vec3 path_point(const sc_leg_sim *sim, double phase, sc_vec3 up)
 static int path_blocked(const sc_creature *c, const sc_creature_env *env, const sc_leg_sim *sim,
                         sc_vec3 up, double until)
 {
-    const int samples = 10;
+    enum { samples = 10 };
+    sc_vec3 from[samples], dir[samples];
+    double length[samples];
     sc_vec3 a = path_point(sim, 0.0, up);
-    for (int k = 1; k <= samples; k++) {
-        sc_vec3 b = path_point(sim, until * k / samples, up);
+    for (int k = 0; k < samples; k++) {
+        sc_vec3 b = path_point(sim, until * (k + 1) / samples, up);
         sc_vec3 d = v3_sub(b, a);
         double l = v3_len(d);
-        double t;
-        if (l > 1e-12 &&
-            sc_query_raycast(env->query, a, v3_scale(d, 1.0 / l), l + c->foot_radius, &t, NULL))
-            return 1;
+        from[k] = a;
+        dir[k] = l > 1e-12 ? v3_scale(d, 1.0 / l) : v3(0, 0, 1);
+        length[k] = l > 1e-12 ? l + c->foot_radius : 0;
         a = b;
     }
-    return 0;
+    return sc_query_any_hit(env->query, samples, from, dir, length);
 }
 
 /* the length of a stride's path, summed over short chords */
@@ -717,11 +719,34 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
                          walking ? c->step_duration : a->init_duration * c->time_scale);
     }
 
-    /* stride module: drive each swinging target node along its path */
+    /* stride module: drive each swinging target node along its path. The nodes' slide rays go out
+       together */
+    sc_vec3 goals[SC_MAX_LEGS], from[SC_MAX_LEGS], dirs[SC_MAX_LEGS], normals[SC_MAX_LEGS];
+    double distances[SC_MAX_LEGS], lengths[SC_MAX_LEGS], ts[SC_MAX_LEGS];
+    int found[SC_MAX_LEGS], slot[SC_MAX_LEGS], rays = 0;
+    sc_query_hit hits[SC_MAX_LEGS];
+    for (int i = 0; i < n; i++) {
+        sc_leg_sim *sim = &c->legs[i];
+        slot[i] = -1;
+        if (sim->state != SC_LEG_SWING || sim->slipping > 0 || sim->touched)
+            continue;
+        sc_vec3 previous = sc_physics_position(env->physics, sim->body);
+        goals[i] = path_point(sim, (sim->elapsed + dt) / sim->duration, up);
+        sc_vec3 move = v3_sub(goals[i], previous);
+        distances[i] = v3_len(move);
+        if (distances[i] <= 1e-12)
+            continue;
+        slot[i] = rays;
+        from[rays] = previous;
+        dirs[rays] = v3_scale(move, 1.0 / distances[i]);
+        lengths[rays++] = distances[i] + c->foot_radius;
+    }
+    sc_query_raycast_many(env->query, rays, from, dirs, lengths, found, ts, normals, hits);
     int swinging = 0;
     for (int i = 0; i < n; i++) {
         sc_leg_sim *sim = &c->legs[i];
         sim->previous = sc_physics_position(env->physics, sim->body);
+        sim->way_clear = 0;
         if (sim->state != SC_LEG_SWING)
             continue;
         sim->unreachable = 0;
@@ -738,18 +763,16 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
             sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
             continue;
         }
-        double next = (sim->elapsed + dt) / sim->duration;
-        sc_vec3 goal = path_point(sim, next, up);
+        sc_vec3 goal = goals[i];
         /* the node slides along a surface its path would enter, never through it */
-        sc_vec3 move = v3_sub(goal, sim->previous);
-        double distance = v3_len(move), t;
-        sc_vec3 n;
-        if (distance > 1e-12) {
-            sc_vec3 dir = v3_scale(move, 1.0 / distance);
-            sc_query_hit hit = {-1, -1};
-            if (sc_query_raycast_hit(env->query, sim->previous, dir, distance + c->foot_radius, &t,
-                                     &n, &hit) &&
-                v3_dot(dir, n) < 0) {
+        if (slot[i] >= 0) {
+            int k = slot[i];
+            sc_vec3 dir = dirs[k], n = normals[k];
+            double distance = distances[i], t = ts[k];
+            sc_query_hit hit = hits[k];
+            sim->way_clear = !found[k];
+            sim->clear_to = goal;
+            if (found[k] && v3_dot(dir, n) < 0) {
                 double into = -(distance + c->foot_radius - t) * v3_dot(dir, n);
                 goal = v3_madd(goal, n, into);
                 /* a foot swung into a loose prop kicks it: the leg pushes the prop's surface
@@ -789,8 +812,8 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         whisker_contact *w = &c->whiskers[k];
         if (refresh) {
             sc_vec3 near_normal;
-            w->felt = sc_query_nearest(env->query, whisker, WHISKER_REACH_SHARE * target, &w->point,
-                                       &near_normal);
+            w->felt = sc_query_nearest_from(env->query, whisker, WHISKER_REACH_SHARE * target,
+                                            w->felt ? &w->point : NULL, &w->point, &near_normal);
             if (w->felt) {
                 sc_vec3 away = v3_sub(whisker, w->point);
                 w->dir = v3_len(away) > 1e-12 ? v3_norm(away) : near_normal;
@@ -924,15 +947,16 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         sc_orient_torque(c, rotation, omega, sc_physics_inertia(env->physics, c->body)));
 }
 
-/* the first surface the sphere meets moving from a to b; 1 with the contact and normal */
+/* the first surface the sphere meets moving from a to b; 1 with the contact and normal. A way
+   already cast free (way_clear) needs only the grazing check, and a sphere still at its lift-off
+   (leaving, where any graze would be the surface it left) not even that */
 static int sweep(const sc_creature *c, const sc_creature_env *env, sc_vec3 a, sc_vec3 b,
-                 sc_vec3 *point, sc_vec3 *normal)
+                 int way_clear, int leaving, sc_vec3 *point, sc_vec3 *normal)
 {
     sc_vec3 motion = v3_sub(b, a);
-    double distance = v3_len(motion);
-    if (distance > 1e-12) {
+    double distance = v3_len(motion), t;
+    if (distance > 1e-12 && !way_clear) {
         sc_vec3 dir = v3_scale(motion, 1.0 / distance);
-        double t;
         if (sc_query_raycast(env->query, a, dir, distance + c->foot_radius, &t, normal) &&
             v3_dot(dir, *normal) < 0) {
             *point = v3_madd(a, dir, t);
@@ -940,7 +964,7 @@ static int sweep(const sc_creature *c, const sc_creature_env *env, sc_vec3 a, sc
         }
     }
     /* grazing contact: the sphere overlaps a surface it moves into */
-    if (sc_query_nearest(env->query, b, c->foot_radius, point, normal) &&
+    if (!leaving && sc_query_nearest(env->query, b, c->foot_radius, point, normal) &&
         v3_dot(motion, *normal) < 0)
         return 1;
     return 0;
@@ -1039,7 +1063,10 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                     anchor(c, env, i, sim->touch_point, sim->touch_normal);
                     orient = 1;
                 }
-            } else if (sweep(c, env, sim->previous, now, &point, &normal) &&
+            } else if (sweep(c, env, sim->previous, now,
+                             sim->way_clear && v3_dist(now, sim->clear_to) < 1e-9,
+                             sim->phase < 0.2 && v3_dist(now, sim->origin) < 1.9 * c->foot_radius,
+                             &point, &normal) &&
                        v3_dot(normal, v3_sub(coxa, point)) > 0 &&
                        !(sim->phase < 0.2 && v3_dist(point, sim->origin) < 3 * c->foot_radius)) {
                 int struck_prop, struck_material;
@@ -1210,16 +1237,24 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
 static int segments_enter_surface(const sc_creature_env *env, const sc_vec3 *points, int count,
                                   double margin, sc_vec3 *hit, sc_vec3 *normal)
 {
-    for (int k = 0; k + 1 < count; k++) {
+    /* the segments' rays go out together */
+    sc_vec3 dirs[SC_MAX_LEG_JOINTS], normals[SC_MAX_LEG_JOINTS];
+    double until[SC_MAX_LEG_JOINTS], t[SC_MAX_LEG_JOINTS];
+    int found[SC_MAX_LEG_JOINTS];
+    int segments = count - 1 < SC_MAX_LEG_JOINTS ? count - 1 : SC_MAX_LEG_JOINTS;
+    if (segments < 1)
+        return 0;
+    for (int k = 0; k < segments; k++) {
         sc_vec3 d = v3_sub(points[k + 1], points[k]);
-        double length = v3_len(d), t;
-        double until = k + 2 == count ? length - margin : length;
-        if (until <= 0 || length < 1e-12)
-            continue;
-        sc_vec3 dir = v3_scale(d, 1.0 / length);
-        if (sc_query_raycast(env->query, points[k], dir, until, &t, normal) &&
-            v3_dot(*normal, dir) < 0) {
-            *hit = v3_madd(points[k], dir, t);
+        double length = v3_len(d);
+        until[k] = length < 1e-12 ? 0 : (k + 2 == count ? length - margin : length);
+        dirs[k] = length < 1e-12 ? v3(0, 0, 1) : v3_scale(d, 1.0 / length);
+    }
+    sc_query_raycast_many(env->query, segments, points, dirs, until, found, t, normals, NULL);
+    for (int k = 0; k < segments; k++) {
+        if (found[k] && v3_dot(normals[k], dirs[k]) < 0) {
+            *hit = v3_madd(points[k], dirs[k], t[k]);
+            *normal = normals[k];
             return 1;
         }
     }

@@ -75,7 +75,7 @@ sc_status sc_query_create(sc_query **out, char *err, size_t err_len)
     }
     q->scene = rtcNewScene(q->device);
     rtcSetSceneBuildQuality(q->scene, RTC_BUILD_QUALITY_HIGH);
-    rtcSetSceneFlags(q->scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneFlags(q->scene, RTC_SCENE_FLAG_NONE);
     *out = q;
     return SC_OK;
 }
@@ -172,7 +172,7 @@ sc_status sc_query_add_prop(sc_query *q, const double *positions, int vertex_cou
         q->props_scene = rtcNewScene(q->device);
         /* rebuilt whenever a prop moves: a fast build over few instances */
         rtcSetSceneBuildQuality(q->props_scene, RTC_BUILD_QUALITY_LOW);
-        rtcSetSceneFlags(q->props_scene, RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_ROBUST);
+        rtcSetSceneFlags(q->props_scene, RTC_SCENE_FLAG_DYNAMIC);
     }
     if (q->prop_count >= q->prop_capacity)
         return sc_fail(SC_ERR_INVALID, err, err_len, "more than %d props", q->prop_capacity);
@@ -337,6 +337,148 @@ int sc_query_raycast(const sc_query *q, sc_vec3 origin, sc_vec3 dir, double max_
     return sc_query_raycast_hit(q, origin, dir, max_t, out_t, out_normal, NULL);
 }
 
+/* lane k of a ray packet (struct RTCRayHit4 or RTCRayHit8): the ray from origin o along d up to
+   t_far, or an empty lane when t_far is not positive */
+#define PACKET_LANE(rh, valid, k, o, d, t_far)                                                     \
+    do {                                                                                           \
+        (valid)[k] = (t_far) > 0 ? -1 : 0;                                                         \
+        (rh).ray.org_x[k] = (float)(o).x;                                                          \
+        (rh).ray.org_y[k] = (float)(o).y;                                                          \
+        (rh).ray.org_z[k] = (float)(o).z;                                                          \
+        (rh).ray.dir_x[k] = (float)(d).x;                                                          \
+        (rh).ray.dir_y[k] = (float)(d).y;                                                          \
+        (rh).ray.dir_z[k] = (float)(d).z;                                                          \
+        (rh).ray.tnear[k] = 0.0f;                                                                  \
+        (rh).ray.tfar[k] = (t_far) > 0 ? (float)(t_far) : 0.0f;                                    \
+        (rh).ray.time[k] = 0.0f;                                                                   \
+        (rh).ray.mask[k] = 0xFFFFFFFFu;                                                            \
+        (rh).ray.id[k] = 0;                                                                        \
+        (rh).ray.flags[k] = 0;                                                                     \
+        (rh).hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;                                              \
+        (rh).hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;                                           \
+    } while (0)
+
+/* the hit of lane k of a packet that was cast, as cast reports one ray's: *t_out, *n_out (the
+   normal facing the ray's origin), *found_out and, unless NULL, *hit_out */
+#define PACKET_HIT(q, rh, k, dir, t_out, n_out, found_out, hit_out)                                \
+    do {                                                                                           \
+        sc_vec3 n_ = v3((rh).hit.Ng_x[k], (rh).hit.Ng_y[k], (rh).hit.Ng_z[k]);                     \
+        sc_query_hit hit_ = {(int)(rh).hit.geomID[k], -1};                                         \
+        if ((rh).hit.instID[0][k] != RTC_INVALID_GEOMETRY_ID) {                                    \
+            n_ = quat_rotate((q)->props[(rh).hit.instID[0][k]].rotation, n_);                      \
+            hit_.mesh = -1;                                                                        \
+            hit_.prop = (int)(rh).hit.instID[0][k];                                                \
+        }                                                                                          \
+        n_ = v3_norm(n_);                                                                          \
+        if (v3_dot(n_, dir) > 0)                                                                   \
+            n_ = v3_scale(n_, -1);                                                                 \
+        *(t_out) = (rh).ray.tfar[k];                                                               \
+        *(n_out) = n_;                                                                             \
+        *(found_out) = 1;                                                                          \
+        if (hit_out)                                                                               \
+            *(hit_out) = hit_;                                                                     \
+    } while (0)
+
+/* the first hits of up to 8 rays in scene closer than best[k]; updates best, normals, found and
+   hits (if not NULL) as cast does for one ray. Four rays or fewer go in a packet of 4, which
+   Embree traverses faster than a packet of 8 with lanes left empty */
+static void cast_packet(const sc_query *q, RTCScene scene, int count, const sc_vec3 *origins,
+                        const sc_vec3 *dirs, double *best, sc_vec3 *normals, int *found,
+                        sc_query_hit *hits)
+{
+    struct RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    if (count <= 4) {
+        RTC_ALIGN(16) struct RTCRayHit4 rh;
+        int valid[4];
+        for (int k = 0; k < 4; k++)
+            PACKET_LANE(rh, valid, k, origins[k < count ? k : 0], dirs[k < count ? k : 0],
+                        k < count ? best[k] : 0);
+        rtcIntersect4(valid, scene, &context, &rh);
+        for (int k = 0; k < count; k++)
+            if (valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID)
+                PACKET_HIT(q, rh, k, dirs[k], &best[k], &normals[k], &found[k],
+                           hits ? &hits[k] : NULL);
+        return;
+    }
+    RTC_ALIGN(32) struct RTCRayHit8 rh;
+    int valid[8];
+    for (int k = 0; k < 8; k++)
+        PACKET_LANE(rh, valid, k, origins[k < count ? k : 0], dirs[k < count ? k : 0],
+                    k < count ? best[k] : 0);
+    rtcIntersect8(valid, scene, &context, &rh);
+    for (int k = 0; k < count; k++)
+        if (valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID)
+            PACKET_HIT(q, rh, k, dirs[k], &best[k], &normals[k], &found[k], hits ? &hits[k] : NULL);
+}
+
+void sc_query_raycast_many(const sc_query *q, int count, const sc_vec3 *origins,
+                           const sc_vec3 *dirs, const double *max_t, int *out_found, double *out_t,
+                           sc_vec3 *out_normal, sc_query_hit *out_hit)
+{
+    for (int k = 0; k < count; k++) {
+        out_found[k] = 0;
+        out_t[k] = q->committed ? max_t[k] : 0;
+        out_normal[k] = v3(0, 0, 1);
+        if (out_hit)
+            out_hit[k] = (sc_query_hit){-1, -1};
+    }
+    for (int first = 0; first < count; first += 8) {
+        int chunk = count - first < 8 ? count - first : 8;
+        sc_query_hit *hits = out_hit ? out_hit + first : NULL;
+        cast_packet(q, q->scene, chunk, origins + first, dirs + first, out_t + first,
+                    out_normal + first, out_found + first, hits);
+        if (q->prop_count > 0)
+            cast_packet(q, q->props_scene, chunk, origins + first, dirs + first, out_t + first,
+                        out_normal + first, out_found + first, hits);
+    }
+}
+
+/* whether any of up to 8 rays meets scene within its length: shadow rays, in a packet of 4 when
+   they fit */
+static int occluded_packet(RTCScene scene, int count, const sc_vec3 *origins, const sc_vec3 *dirs,
+                           const double *max_t)
+{
+    struct RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    int any = 0;
+    if (count <= 4) {
+        RTC_ALIGN(16) struct RTCRayHit4 rh;
+        int valid[4];
+        for (int k = 0; k < 4; k++)
+            PACKET_LANE(rh, valid, k, origins[k < count ? k : 0], dirs[k < count ? k : 0],
+                        k < count ? max_t[k] : 0);
+        rtcOccluded4(valid, scene, &context, &rh.ray);
+        for (int k = 0; k < count; k++)
+            any |= valid[k] && rh.ray.tfar[k] < 0;
+        return any;
+    }
+    RTC_ALIGN(32) struct RTCRayHit8 rh;
+    int valid[8];
+    for (int k = 0; k < 8; k++)
+        PACKET_LANE(rh, valid, k, origins[k < count ? k : 0], dirs[k < count ? k : 0],
+                    k < count ? max_t[k] : 0);
+    rtcOccluded8(valid, scene, &context, &rh.ray);
+    for (int k = 0; k < count; k++)
+        any |= valid[k] && rh.ray.tfar[k] < 0;
+    return any;
+}
+
+int sc_query_any_hit(const sc_query *q, int count, const sc_vec3 *origins, const sc_vec3 *dirs,
+                     const double *max_t)
+{
+    if (!q->committed)
+        return 0;
+    for (int first = 0; first < count; first += 8) {
+        int chunk = count - first < 8 ? count - first : 8;
+        if (occluded_packet(q->scene, chunk, origins + first, dirs + first, max_t + first) ||
+            (q->prop_count > 0 &&
+             occluded_packet(q->props_scene, chunk, origins + first, dirs + first, max_t + first)))
+            return 1;
+    }
+    return 0;
+}
+
 /* closest point to p on triangle abc (regions of the triangle's Voronoi diagram) */
 static sc_vec3 closest_on_triangle(sc_vec3 p, sc_vec3 a, sc_vec3 b, sc_vec3 c)
 {
@@ -456,5 +598,20 @@ int sc_query_nearest_hit(const sc_query *q, sc_vec3 p, double max_distance, sc_v
 int sc_query_nearest(const sc_query *q, sc_vec3 p, double max_distance, sc_vec3 *out_point,
                      sc_vec3 *out_normal)
 {
+    return sc_query_nearest_hit(q, p, max_distance, out_point, out_normal, NULL);
+}
+
+int sc_query_nearest_from(const sc_query *q, sc_vec3 p, double max_distance, const sc_vec3 *seen,
+                          sc_vec3 *out_point, sc_vec3 *out_normal)
+{
+    /* the nearest point is no farther than a surface point seen before: a small sphere first,
+       the whole reach only where that point has gone (a prop moved) */
+    if (seen) {
+        double bound = v3_dist(p, *seen) * (1.0 + 1e-6) + 1e-9;
+        if (bound < max_distance) {
+            if (sc_query_nearest_hit(q, p, bound, out_point, out_normal, NULL))
+                return 1;
+        }
+    }
     return sc_query_nearest_hit(q, p, max_distance, out_point, out_normal, NULL);
 }

@@ -32,6 +32,11 @@ int sc_query_raycast(const sc_query *query, sc_vec3 origin, sc_vec3 dir, double 
 int sc_query_nearest(const sc_query *query, sc_vec3 p, double max_distance, sc_vec3 *out_point,
                      sc_vec3 *out_normal);
 
+/* sc_query_nearest that starts from the distance to seen, a surface point found before (or NULL):
+ * the same answer, faster when seen is close */
+int sc_query_nearest_from(const sc_query *query, sc_vec3 p, double max_distance,
+                          const sc_vec3 *seen, sc_vec3 *out_point, sc_vec3 *out_normal);
+
 /* adds a prop's shape in its own frame and instances it at position, rotation; the first call
  * reserves room for capacity props */
 sc_status sc_query_add_prop(sc_query *query, const double *positions, int vertex_count,
@@ -50,6 +55,17 @@ int sc_query_update(sc_query *query);
 /* sc_query_raycast that also tells which mesh or prop was hit */
 int sc_query_raycast_hit(const sc_query *query, sc_vec3 origin, sc_vec3 dir, double max_t,
                          double *out_t, sc_vec3 *out_normal, sc_query_hit *out_hit);
+
+/* the first hits of count rays cast together (Embree's packets of 8): out_found[k] tells whether
+ * ray k (origins[k] + t * dirs[k], t in [0, max_t[k]]) hit, with its t, the normal facing its
+ * origin and, unless out_hit is NULL, what it hit */
+void sc_query_raycast_many(const sc_query *query, int count, const sc_vec3 *origins,
+                           const sc_vec3 *dirs, const double *max_t, int *out_found, double *out_t,
+                           sc_vec3 *out_normal, sc_query_hit *out_hit);
+
+/* whether any of count rays hits within its max_t (shadow rays, cast 8 at a time) */
+int sc_query_any_hit(const sc_query *query, int count, const sc_vec3 *origins, const sc_vec3 *dirs,
+                     const double *max_t);
 
 /* sc_query_nearest that also tells which mesh or prop was found */
 int sc_query_nearest_hit(const sc_query *query, sc_vec3 p, double max_distance, sc_vec3 *out_point,
