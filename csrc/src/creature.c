@@ -1293,9 +1293,10 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
     return 0;
 }
 
-/* solves leg's IK for the body at position and rotation from a warm start; returns the error */
+/* solves leg's IK for the body at position and rotation from a warm start, with letting_go planted
+   legs solved before it about to let go; returns the error */
 static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_vec3 position,
-                        sc_quat rotation)
+                        sc_quat rotation, int letting_go)
 {
     const sc_model_leg *leg = &c->model->legs[i];
     sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
@@ -1303,6 +1304,14 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     sc_quat parent_rot;
     leg_parent(c, i, position, rotation, &parent_pos, &parent_rot);
     sc_vec3 target = foot_of(c, env, i, up);
+    /* a foot catching up with its node on a surface comes down onto it from above, never
+       dragging along the surface */
+    if (c->legs[i].state == SC_LEG_SWING && c->legs[i].touched) {
+        const sc_leg_sim *sim = &c->legs[i];
+        double along = v3_len(v3_reject(v3_sub(sim->reached, sim->touch_point), sim->touch_normal));
+        double lift = fmin(along, c->model->attributes.legs[i].max_height * c->scale);
+        target = v3_madd(sim->touch_point, sim->touch_normal, lift);
+    }
     /* a swinging foot is only asked for what the leg can reach */
     if (c->legs[i].state != SC_LEG_STANCE) {
         sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(leg->coxa_body, c->scale)));
@@ -1397,7 +1406,7 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
        that has just planted takes the pose that holds its foot */
     double limited[SC_MAX_LEG_JOINTS];
     sc_vec3 limited_end;
-    int may_release = (anchored_count(c) - 1) * 2 >= c->model->leg_count;
+    int may_release = (anchored_count(c) - letting_go - 1) * 2 >= c->model->leg_count;
     int planted = c->legs[i].state == SC_LEG_STANCE;
     if ((!planted || (may_release && !c->legs[i].just_planted)) &&
         rate_limited(c, env, i, &parent_pos, &parent_rot, angles, limited, &limited_end)) {
@@ -1427,7 +1436,7 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
     double error[SC_MAX_LEGS];
     int unholdable = 0;
     for (int i = 0; i < n; i++) {
-        error[i] = solve_leg(c, env, i, position, rotation);
+        error[i] = solve_leg(c, env, i, position, rotation, unholdable);
         unholdable += c->legs[i].state == SC_LEG_STANCE &&
                       error[i] > RELEASE_SHARE * m->legs[i].info.length * c->scale;
     }
@@ -1440,10 +1449,13 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
         sc_physics_set_rotation(env->physics, c->body, rotation);
         sc_physics_set_velocity(env->physics, c->body, v3(0, 0, 0));
         sc_physics_set_angular_velocity(env->physics, c->body, v3(0, 0, 0));
+        unholdable = 0;
         for (int i = 0; i < n; i++) {
             memcpy(c->legs[i].angles, angles[i], sizeof angles[i]);
             memcpy(c->legs[i].previous_angles, previous[i], sizeof previous[i]);
-            error[i] = solve_leg(c, env, i, position, rotation);
+            error[i] = solve_leg(c, env, i, position, rotation, unholdable);
+            unholdable += c->legs[i].state == SC_LEG_STANCE &&
+                          error[i] > RELEASE_SHARE * m->legs[i].info.length * c->scale;
         }
     }
     c->settled = 1;

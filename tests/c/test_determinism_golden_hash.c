@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xa7aabaaffd109289ULL},
-    {"Clang-Debug", 0xa7aabaaffd109289ULL},
+    {"GNU-Release", 0x5ccf8e862c276559ULL},
+    {"Clang-Debug", 0x5ccf8e862c276559ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)

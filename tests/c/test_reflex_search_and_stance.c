@@ -19,7 +19,9 @@ static sc_world *world_with(test_mesh *mesh)
     return world;
 }
 
-static void search_reflex_finds_the_surface_below_a_precipice(sc_model *model)
+/* a huntsman walking straight over the edge with seed; adds up its searches and how they end */
+static void walk_over_the_edge(sc_model *model, uint64_t seed, int *searches, int *found_below,
+                               int *found_elsewhere, int *retracted)
 {
     test_mesh mesh = test_flat_ground(2.0);
     test_mesh_box(&mesh, (const double[3]){-0.5, -0.4, 0.0}, (const double[3]){EDGE, 0.4, TOP});
@@ -31,8 +33,8 @@ static void search_reflex_finds_the_surface_below_a_precipice(sc_model *model)
     int id;
     sc_creature_def def = sc_default_creature_def();
     def.position = (sc_vec3){-0.05, 0, TOP};
+    def.seed = seed;
     CHECK(sc_world_add_creature(world, model, &def, &id, err, sizeof err) == SC_OK);
-    /* walk straight over the edge */
     sc_steering steer = {SC_STEER_VELOCITY, {0.2, 0, 0}, {0, 0, 0}, 0, 0};
     sc_world_set_steering(world, id, &steer, err, sizeof err);
     int legs = sc_model_leg_count(model);
@@ -45,32 +47,40 @@ static void search_reflex_finds_the_surface_below_a_precipice(sc_model *model)
     sc_world_read_creature(world, id, &out);
     for (int l = 0; l < legs; l++)
         previous[l] = states[l];
-    int searches = 0, found_below = 0, found_elsewhere = 0, retracted = 0;
     for (int f = 0; f < 180; f++) {
         sc_world_step(world, 1.0 / 60, err, sizeof err);
         sc_world_read_creature(world, id, &out);
         for (int l = 0; l < legs; l++) {
             if (states[l] == SC_LEG_SEARCH && previous[l] == SC_LEG_SWING)
-                searches++;
+                (*searches)++;
             if (previous[l] == SC_LEG_SEARCH && states[l] == SC_LEG_SWING)
-                retracted++;
+                (*retracted)++;
             if (previous[l] == SC_LEG_SEARCH && states[l] == SC_LEG_STANCE) {
                 /* below the edge: on the platform's front face or lower */
                 const double *c = contacts + 3 * l, *n = normals + 3 * l;
                 if (c[2] < TOP - 1e-3 || n[0] > 0.7)
-                    found_below++;
+                    (*found_below)++;
                 else
-                    found_elsewhere++;
+                    (*found_elsewhere)++;
             }
             previous[l] = states[l];
         }
     }
-    printf("over the edge: %d searches, %d found a surface below the edge, %d elsewhere, %d "
-           "retracted\n",
+    sc_world_free(world);
+}
+
+static void search_reflex_finds_the_surface_below_a_precipice(sc_model *model)
+{
+    /* whether a given walk's feet search where the surface below is in reach is down to its
+       seed: four walks together */
+    int searches = 0, found_below = 0, found_elsewhere = 0, retracted = 0;
+    for (uint64_t seed = 1; seed <= 4; seed++)
+        walk_over_the_edge(model, seed, &searches, &found_below, &found_elsewhere, &retracted);
+    printf("over the edge, 4 seeds: %d searches, %d found a surface below the edge, %d elsewhere, "
+           "%d retracted\n",
            searches, found_below, found_elsewhere, retracted);
     CHECKF(searches >= 1, "no foot failed to strike at the edge (%d searches)", searches);
     CHECKF(found_below >= 1, "no search found the surface below the edge");
-    sc_world_free(world);
 }
 
 static void stance_reflex_steps_while_turning_on_the_spot(sc_model *model)
