@@ -1007,6 +1007,19 @@ static int foot_can_plant(const sc_creature *c, int leg, sc_vec3 position, sc_qu
     return 1;
 }
 
+/* the target node of leg comes to rest on point, where it waits for the foot to catch up */
+static void rest_node_on(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 point,
+                         sc_vec3 normal)
+{
+    sc_leg_sim *sim = &c->legs[leg];
+    sim->touched = 1;
+    sim->touch_wait = 0;
+    sim->touch_point = point;
+    sim->touch_normal = normal;
+    sc_physics_set_position(env->physics, sim->body, v3_madd(point, normal, c->foot_radius));
+    sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
+}
+
 /* a swing may anchor after a share of its path and two animation frames */
 static int swing_long_enough(const sc_leg_sim *sim, const sc_creature_env *env)
 {
@@ -1094,13 +1107,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                     anchor(c, env, i, point, normal);
                     orient = 1;
                 } else {
-                    sim->touched = 1;
-                    sim->touch_wait = 0;
-                    sim->touch_point = point;
-                    sim->touch_normal = normal;
-                    sc_physics_set_position(env->physics, sim->body,
-                                            v3_madd(point, normal, c->foot_radius));
-                    sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
+                    rest_node_on(c, env, i, point, normal);
                 }
             } else if (sim->elapsed >= sim->duration) {
                 sim->state = SC_LEG_SEARCH;
@@ -1133,13 +1140,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                 orient = 1;
             } else if (found > 0) {
                 /* the target node goes to the surface found and waits for the foot there */
-                sim->touched = 1;
-                sim->touch_wait = 0;
-                sim->touch_point = point;
-                sim->touch_normal = normal;
-                sc_physics_set_position(env->physics, sim->body,
-                                        v3_madd(point, normal, c->foot_radius));
-                sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
+                rest_node_on(c, env, i, point, normal);
             } else if (found < 0) {
                 /* give up: retract toward the rest place with a fresh stride */
                 start_stride(c, env, i, position, rotation,

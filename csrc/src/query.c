@@ -360,6 +360,15 @@ int sc_query_raycast(const sc_query *q, sc_vec3 origin, sc_vec3 dir, double max_
 
 /* the hit of lane k of a packet that was cast, as cast reports one ray's: *t_out, *n_out (the
    normal facing the ray's origin), *found_out and, unless NULL, *hit_out */
+/* lanes 0..width-1 of packet rh: count rays from origins, dirs and lengths t_far, the lanes past
+   count left invalid */
+#define PACKET_FILL(rh, valid, width, count, origins, dirs, t_far)                                 \
+    do {                                                                                           \
+        for (int lane = 0; lane < (width); lane++)                                                 \
+            PACKET_LANE(rh, valid, lane, (origins)[lane < (count) ? lane : 0],                     \
+                        (dirs)[lane < (count) ? lane : 0], lane < (count) ? (t_far)[lane] : 0);    \
+    } while (0)
+
 #define PACKET_HIT(q, rh, k, dir, t_out, n_out, found_out, hit_out)                                \
     do {                                                                                           \
         sc_vec3 n_ = v3((rh).hit.Ng_x[k], (rh).hit.Ng_y[k], (rh).hit.Ng_z[k]);                     \
@@ -391,9 +400,7 @@ static void cast_packet(const sc_query *q, RTCScene scene, int count, const sc_v
     if (count <= 4) {
         RTC_ALIGN(16) struct RTCRayHit4 rh;
         int valid[4];
-        for (int k = 0; k < 4; k++)
-            PACKET_LANE(rh, valid, k, origins[k < count ? k : 0], dirs[k < count ? k : 0],
-                        k < count ? best[k] : 0);
+        PACKET_FILL(rh, valid, 4, count, origins, dirs, best);
         rtcIntersect4(valid, scene, &context, &rh);
         for (int k = 0; k < count; k++)
             if (valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID)
@@ -403,9 +410,7 @@ static void cast_packet(const sc_query *q, RTCScene scene, int count, const sc_v
     }
     RTC_ALIGN(32) struct RTCRayHit8 rh;
     int valid[8];
-    for (int k = 0; k < 8; k++)
-        PACKET_LANE(rh, valid, k, origins[k < count ? k : 0], dirs[k < count ? k : 0],
-                    k < count ? best[k] : 0);
+    PACKET_FILL(rh, valid, 8, count, origins, dirs, best);
     rtcIntersect8(valid, scene, &context, &rh);
     for (int k = 0; k < count; k++)
         if (valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID)
@@ -445,9 +450,7 @@ static int occluded_packet(RTCScene scene, int count, const sc_vec3 *origins, co
     if (count <= 4) {
         RTC_ALIGN(16) struct RTCRayHit4 rh;
         int valid[4];
-        for (int k = 0; k < 4; k++)
-            PACKET_LANE(rh, valid, k, origins[k < count ? k : 0], dirs[k < count ? k : 0],
-                        k < count ? max_t[k] : 0);
+        PACKET_FILL(rh, valid, 4, count, origins, dirs, max_t);
         rtcOccluded4(valid, scene, &context, &rh.ray);
         for (int k = 0; k < count; k++)
             any |= valid[k] && rh.ray.tfar[k] < 0;
@@ -455,9 +458,7 @@ static int occluded_packet(RTCScene scene, int count, const sc_vec3 *origins, co
     }
     RTC_ALIGN(32) struct RTCRayHit8 rh;
     int valid[8];
-    for (int k = 0; k < 8; k++)
-        PACKET_LANE(rh, valid, k, origins[k < count ? k : 0], dirs[k < count ? k : 0],
-                    k < count ? max_t[k] : 0);
+    PACKET_FILL(rh, valid, 8, count, origins, dirs, max_t);
     rtcOccluded8(valid, scene, &context, &rh.ray);
     for (int k = 0; k < count; k++)
         any |= valid[k] && rh.ray.tfar[k] < 0;
