@@ -80,6 +80,9 @@ void sc_orient_update(sc_creature *c, sc_vec3 position, sc_quat rotation)
     sc_vec3 up_local = c->orient_accurate ? accurate_up : simple_up;
     if (!c->orient_accurate && front_change > elev)
         up_local = v3(0, 0, 0);
+    /* feet whose plane faces away from the body (folded over an edge) say nothing */
+    if (up_local.z <= 0)
+        up_local = v3(0, 0, 0);
     /* the surfaces under the feet lean the same way: their normals steady the estimate, and
        carry it alone where the feet line up along an edge */
     sc_vec3 normals = v3(0, 0, 0);
