@@ -28,7 +28,7 @@
 /* the body looks this far ahead (seconds at scale 1) for a surface it is about to meet */
 #define LOOKAHEAD 0.1
 /* push regulator: time constant (s at scale 1) of the velocity tracking */
-#define PUSH_TAU 0.12
+#define PUSH_TAU 0.06
 /* a leg is stretched past this share of its reach (limb integrity) */
 #define STRETCH_LIMIT 0.92
 /* ... or folded under the body closer than this share */
@@ -40,8 +40,12 @@
 /* the share of the body's mass in one leg, whose momentum a swinging foot passes to a prop it
    runs into */
 #define LEG_MASS_SHARE 0.05
+/* a foot waiting on a surface for its leg plants with a quicker turn after this many frames,
+   and gives up after this many when its leg still cannot get there */
+#define WAIT_FRAMES 3.0
+#define GIVE_UP_FRAMES 4.0
 /* the fewest animation frames a swing spans */
-#define SWING_FRAMES 3
+#define SWING_FRAMES 2
 /* the most a joint of a leg in the air turns in one frame, radians (the bone-rotation bound of
    the scenario suite is 30 degrees) */
 #define MAX_JOINT_STEP (28.0 * SC_PI / 180.0)
@@ -295,17 +299,19 @@ static int anchored_count(const sc_creature *c)
     return n;
 }
 
-/* a neighbour on the same side (or the opposite leg of the pair) already swinging */
+/* a neighbour on the same side (or the opposite leg of the pair) already swinging; a leg
+   searching for a foothold does not hold its neighbours back, or a search that finds nothing
+   would stop the walk */
 static int neighbour_swinging(const sc_creature *c, int leg)
 {
     int per_side = c->model->leg_count / 2;
     int side = leg / per_side, rank = leg % per_side;
     for (int d = -1; d <= 1; d += 2) {
         int r = rank + d;
-        if (r >= 0 && r < per_side && c->legs[side * per_side + r].state != SC_LEG_STANCE)
+        if (r >= 0 && r < per_side && c->legs[side * per_side + r].state == SC_LEG_SWING)
             return 1;
     }
-    return c->legs[(1 - side) * per_side + rank].state != SC_LEG_STANCE;
+    return c->legs[(1 - side) * per_side + rank].state == SC_LEG_SWING;
 }
 
 /* the world transform of the body bone leg hangs from, for a body at position and rotation */
@@ -970,16 +976,16 @@ static int sweep(const sc_creature *c, const sc_creature_env *env, sc_vec3 a, sc
     return 0;
 }
 
-/* whether a foot's target node has waited three frames on a surface for the foot */
-static int waited_long(const sc_leg_sim *sim, const sc_creature_env *env)
+/* whether a foot's target node has waited frames animation frames on a surface for the foot */
+static int waited(const sc_leg_sim *sim, const sc_creature_env *env, double frames)
 {
-    return sim->touched && sim->touch_wait >= 3.0 * env->frame_dt - 1e-12;
+    return sim->touched && sim->touch_wait >= frames * env->frame_dt - 1e-12;
 }
 
-/* whether a foot can plant on point without a joint turning faster than MAX_JOINT_STEP from
-   where the leg holds it */
+/* whether a foot can plant on point from where the leg holds it: its IK gets there, and while
+   bounded, without a joint turning faster than MAX_JOINT_STEP */
 static int foot_can_plant(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation,
-                          sc_vec3 point, sc_vec3 normal)
+                          sc_vec3 point, sc_vec3 normal, int bounded)
 {
     const sc_leg_sim *sim = &c->legs[leg];
     if (v3_dist(sim->reached, point) <= 2 * c->foot_radius)
@@ -1001,7 +1007,7 @@ static int foot_can_plant(const sc_creature *c, int leg, sc_vec3 position, sc_qu
                     &result);
     if (result.error > RELEASE_SHARE * ml->info.length * c->scale)
         return 0;
-    for (int j = 0; j < ml->info.joint_count; j++)
+    for (int j = 0; bounded && j < ml->info.joint_count; j++)
         if (fabs(angles[j] - sim->angles[j]) > MAX_JOINT_STEP)
             return 0;
     return 1;
@@ -1070,11 +1076,14 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                    foot, turning its joints at a bounded rate, has caught up with the node */
                 sim->touch_wait += dt;
                 if (swing_long_enough(sim, env) &&
-                    (waited_long(sim, env) ||
-                     foot_can_plant(c, i, position, rotation, sim->touch_point,
-                                    sim->touch_normal))) {
+                    foot_can_plant(c, i, position, rotation, sim->touch_point, sim->touch_normal,
+                                   !waited(sim, env, WAIT_FRAMES))) {
                     anchor(c, env, i, sim->touch_point, sim->touch_normal);
                     orient = 1;
+                } else if (waited(sim, env, GIVE_UP_FRAMES)) {
+                    /* the foot never got there: the stride starts again from where it is */
+                    start_stride(c, env, i, position, rotation,
+                                 m->attributes.init_duration * c->time_scale);
                 }
             } else if (sweep(c, env, sim->previous, now,
                              sim->way_clear && v3_dist(now, sim->clear_to) < 1e-9,
@@ -1103,7 +1112,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                     sim->search_probe = 0;
                     sim->touched = 0;
                 } else if (swing_long_enough(sim, env) &&
-                           foot_can_plant(c, i, position, rotation, point, normal)) {
+                           foot_can_plant(c, i, position, rotation, point, normal, 1)) {
                     anchor(c, env, i, point, normal);
                     orient = 1;
                 } else {
@@ -1119,10 +1128,13 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             /* a surface found: the foot plants on it once it has got there, three frames at
                most */
             sim->touch_wait += dt;
-            if (waited_long(sim, env) ||
-                foot_can_plant(c, i, position, rotation, sim->touch_point, sim->touch_normal)) {
+            if (foot_can_plant(c, i, position, rotation, sim->touch_point, sim->touch_normal,
+                               !waited(sim, env, WAIT_FRAMES))) {
                 anchor(c, env, i, sim->touch_point, sim->touch_normal);
                 orient = 1;
+            } else if (waited(sim, env, GIVE_UP_FRAMES)) {
+                /* the foot never got there: the search goes on */
+                sim->touched = 0;
             }
         } else if (sim->state == SC_LEG_SEARCH) {
             /* search reflex: probe in widening circles; give up by retracting to the rest place.
@@ -1135,7 +1147,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             if (found > 0 && (!may_anchor(c, env, normal) ||
                               !leg_reaches(c, i, position, rotation, point, normal)))
                 found = 0;
-            if (found > 0 && foot_can_plant(c, i, position, rotation, point, normal)) {
+            if (found > 0 && foot_can_plant(c, i, position, rotation, point, normal, 1)) {
                 anchor(c, env, i, point, normal);
                 orient = 1;
             } else if (found > 0) {
@@ -1263,8 +1275,9 @@ static int segments_enter_surface(const sc_creature_env *env, const sc_vec3 *poi
 }
 
 /* the pose of leg moved from its last frame's angles straight in joint space toward angles, as far
-   as MAX_JOINT_STEP allows and its segments stay out of surfaces; 1 with the pose and its end
-   effector when angles turn some joint faster than that and such a pose exists */
+   as MAX_JOINT_STEP allows and its segments stay out of surfaces (or, where no such pose is, as far
+   as MAX_JOINT_STEP allows); 1 with the pose and its end effector when angles turn some joint
+   faster than that */
 static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
                         const sc_vec3 *parent_pos, const sc_quat *parent_rot, const double *angles,
                         double *limited, sc_vec3 *end)
@@ -1278,8 +1291,8 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
         return 0;
     /* as far as allowed, or where that takes a segment into a surface a shorter way, down to
        staying put */
-    for (double share = MAX_JOINT_STEP / largest; share >= 0;
-         share = share > 0.1 ? 0.5 * share : -1) {
+    double full = MAX_JOINT_STEP / largest;
+    for (double share = full; share >= 0; share = share > 0.1 ? 0.5 * share : -1) {
         double step = share > 0.1 ? share : 0;
         for (int j = 0; j < leg->info.joint_count; j++)
             limited[j] = before[j] + step * (angles[j] - before[j]);
@@ -1291,7 +1304,13 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
             return 1;
         }
     }
-    return 0;
+    /* no such pose is clear of the surfaces: the full turn allowed, rather than a snap */
+    for (int j = 0; j < leg->info.joint_count; j++)
+        limited[j] = before[j] + full * (angles[j] - before[j]);
+    sc_vec3 points[SC_MAX_LEG_JOINTS + 1];
+    int count = sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, limited, points);
+    *end = points[count - 1];
+    return 1;
 }
 
 /* solves leg's IK for the body at position and rotation from a warm start, with letting_go planted
@@ -1415,6 +1434,14 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         result.end = limited_end;
         result.error = v3_dist(limited_end, target);
     }
+    /* a planted leg that may neither let go nor turn so fast holds the body back */
+    int too_fast = 0;
+    if (planted && !may_release && !c->legs[i].just_planted) {
+        const double *before = c->legs[i].previous_angles;
+        for (int j = 0; j < leg->info.joint_count; j++)
+            too_fast |= fabs(angles[j] - before[j]) > MAX_JOINT_STEP;
+    }
+    c->legs[i].cuts_through = cuts_through || too_fast;
     c->legs[i].unreachable =
         result.error > UNREACHABLE_SHARE * leg->info.length * c->scale || cuts_through;
     c->legs[i].shortfall = v3_sub(target, result.end);
@@ -1435,15 +1462,18 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
         memcpy(previous[i], c->legs[i].previous_angles, sizeof previous[i]);
     }
     double error[SC_MAX_LEGS];
-    int unholdable = 0;
+    int unholdable = 0, cutting = 0;
     for (int i = 0; i < n; i++) {
         error[i] = solve_leg(c, env, i, position, rotation, unholdable);
         unholdable += c->legs[i].state == SC_LEG_STANCE &&
                       error[i] > RELEASE_SHARE * m->legs[i].info.length * c->scale;
+        cutting += c->legs[i].cuts_through;
     }
-    /* limb integrity: a body that moved where planted feet can neither be held nor let go
-       (fewer than half would stay planted) goes back to where it stood a frame earlier */
-    if (unholdable > 0 && unholdable > anchored_count(c) - (n + 1) / 2 && c->settled) {
+    /* limb integrity: a body that moved where planted feet can neither be held (or only through
+       a surface) nor let go (fewer than half would stay planted) goes back to where it stood a
+       frame earlier */
+    int stuck = unholdable + cutting;
+    if (stuck > 0 && stuck > anchored_count(c) - (n + 1) / 2 && c->settled) {
         position = c->settled_position;
         rotation = c->settled_rotation;
         sc_physics_set_position(env->physics, c->body, position);

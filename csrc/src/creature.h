@@ -17,6 +17,7 @@ typedef struct sc_leg_sim {
     int body;          /* physics handle of the target node (a sphere of foot_radius) */
     int pending;       /* the gait or a reflex asked this leg to step */
     int unreachable;   /* the last IK solve could not put the foot on its target */
+    int cuts_through;  /* planted, and its only holding pose takes a segment through a surface */
     sc_vec3 shortfall; /* target minus the foot the last IK solve reached, world */
     sc_vec3 reached;   /* the foot the last IK solve reached, world */
     sc_vec3 contact;   /* last contact point (foot on the surface) */

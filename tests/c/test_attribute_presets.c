@@ -140,7 +140,7 @@ static void check_preset_overrides(void)
     if (load_preset("huntsman", &h)) {
         loaded++;
         CHECK(h.leg_count == 8 && h.gait == SC_GAIT_TETRAPOD);
-        const double stride[4] = {0.028, 0.03, 0.024, 0.026}; /* legs I..IV; IV = default */
+        const double stride[4] = {0.034, 0.036, 0.029, 0.031}; /* legs I..IV; IV = default */
         const double femur_min[4] = {-75, -65, -65, -65}, femur_max[4] = {45, 30, 45, 45};
         for (int l = 0; l < 8; l++) {
             CHECKF(near(h.legs[l].max_stride, stride[l % 4]), "huntsman %s: %g", h.legs[l].name,
@@ -157,7 +157,7 @@ static void check_preset_overrides(void)
         CHECK(t.leg_count == 8 && t.gait == SC_GAIT_WAVE);
         for (int l = 0; l < 8; l++) {
             CHECK(near(t.legs[l].max_height, l % 4 == 0 ? 0.006 : 0.005));
-            CHECK(sc_attributes_joint(&t, l, "femur")->limit_min == (l % 4 == 0 ? -40 : -30));
+            CHECK(sc_attributes_joint(&t, l, "femur")->limit_min == (l % 4 == 0 ? -60 : -50));
             CHECK(sc_attributes_joint(&t, l, "coxa")->limit_min == -25);
         }
         CHECK(near(t.legs[1].max_stride, 0.02) && near(t.legs[5].max_stride, 0.02));

@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xcdcddbeb0cad233aULL},
-    {"Clang-Debug", 0xcdcddbeb0cad233aULL},
+    {"GNU-Release", 0x4491b1a23b59dee3ULL},
+    {"Clang-Debug", 0x4491b1a23b59dee3ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
