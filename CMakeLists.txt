@@ -55,8 +55,6 @@ foreach(test_source ${SCUTTLE_TESTS})
   add_test(NAME ${test_name} COMMAND ${test_name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(${test_name} PROPERTIES ENVIRONMENT "SCUTTLE_ROOT=${CMAKE_SOURCE_DIR}")
 endforeach()
-# acceptance tests still open (see the issue notes): run and reported, not gating
-set_tests_properties(test_walk_stairs PROPERTIES LABELS open)
 
 # benchmarks: built, never run as tests
 file(GLOB SCUTTLE_BENCHES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/bench/bench_*.c)

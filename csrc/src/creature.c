@@ -1472,8 +1472,8 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
     /* limb integrity: a body that moved where planted feet can neither be held (or only through
        a surface) nor let go (fewer than half would stay planted) goes back to where it stood a
        frame earlier */
-    int stuck = unholdable + cutting;
-    if (stuck > 0 && stuck > anchored_count(c) - (n + 1) / 2 && c->settled) {
+    if ((cutting > 0 || (unholdable > 0 && unholdable > anchored_count(c) - (n + 1) / 2)) &&
+        c->settled) {
         position = c->settled_position;
         rotation = c->settled_rotation;
         sc_physics_set_position(env->physics, c->body, position);

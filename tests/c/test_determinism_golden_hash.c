@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x4491b1a23b59dee3ULL},
-    {"Clang-Debug", 0x4491b1a23b59dee3ULL},
+    {"GNU-Release", 0x017730ff5c53156bULL},
+    {"Clang-Debug", 0x017730ff5c53156bULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)

@@ -1,6 +1,5 @@
 /* Scenario: a huntsman climbs a staircase (riser 5 cm, tread 12 cm) to a goal 1.5 m ahead in 10 s
-   at 60 Hz; measured from the step outputs. An open acceptance test (ctest label "open"): it runs
-   and reports in CI but does not gate it until the climbing issue makes it pass. */
+   at 60 Hz; measured from the step outputs. */
 #include "scenes.h"
 #include "testing.h"
 
