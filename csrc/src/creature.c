@@ -44,6 +44,8 @@
    and gives up after this many when its leg still cannot get there */
 #define WAIT_FRAMES 3.0
 #define GIVE_UP_FRAMES 4.0
+/* the most frames in a row a leg cutting through a surface holds the body back */
+#define CUT_HOLD_FRAMES 6
 /* the fewest animation frames a swing spans */
 #define SWING_FRAMES 2
 /* the most a joint of a leg in the air turns in one frame, radians (the bone-rotation bound of
@@ -1472,8 +1474,12 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
     /* limb integrity: a body that moved where planted feet can neither be held (or only through
        a surface) nor let go (fewer than half would stay planted) goes back to where it stood a
        frame earlier */
-    if ((cutting > 0 || (unholdable > 0 && unholdable > anchored_count(c) - (n + 1) / 2)) &&
-        c->settled) {
+    /* ... and for a leg cutting through a surface, for CUT_HOLD_FRAMES in a row at most: a leg
+       that cannot step clear would otherwise hold the body for good */
+    int too_many = unholdable > 0 && unholdable > anchored_count(c) - (n + 1) / 2;
+    int cut = cutting > 0 && c->held_back < CUT_HOLD_FRAMES;
+    c->held_back = cut ? c->held_back + 1 : 0;
+    if ((too_many || cut) && c->settled) {
         position = c->settled_position;
         rotation = c->settled_rotation;
         sc_physics_set_position(env->physics, c->body, position);

@@ -81,6 +81,7 @@ typedef struct sc_creature {
     double orient_swing_period;  /* seconds between updates while a leg swings; 0: none */
     double orient_clock;         /* seconds since the last update while a leg swings */
     int settled;                 /* 1 once a pose has been solved with every planted foot held */
+    int held_back;               /* frames in a row the body was sent back for a cutting leg */
     whisker_contact whiskers[3]; /* front, middle, back; queried once a frame */
     int whiskers_valid;
     double whisker_age; /* seconds since the whiskers' last query */

@@ -101,10 +101,6 @@ def test_pile_rocks_at_rest_stay_at_rest(pile_at_rest):
     assert worst[0] < 1e-3, worst
 
 
-# open again since session 3: the tarantula gets onto the pile (body 40-50 mm up) but, with the
-# 28-degree bound on planted legs and the faster core, stalls on top of it at x = 0.23-0.38 m in
-# the 50 s take (it passed at 0.43 m, 1 cm past the far edge, before them); see the issue notes
-@pytest.mark.open
 def test_tarantula_crosses_the_pile_moving_light_props_only(empty):
     from scuttle.io import scenes
 
