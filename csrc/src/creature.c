@@ -44,8 +44,8 @@
    and gives up after this many when its leg still cannot get there */
 #define WAIT_FRAMES 3.0
 #define GIVE_UP_FRAMES 4.0
-/* the most frames in a row a leg cutting through a surface holds the body back */
-#define CUT_HOLD_FRAMES 6
+/* the most frames in a row a planted leg holds the body back (solve_pose) */
+#define HOLD_BACK_FRAMES 6
 /* the fewest animation frames a swing spans */
 #define SWING_FRAMES 2
 /* the most a joint of a leg in the air turns in one frame, radians (the bone-rotation bound of
@@ -1127,8 +1127,8 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                 sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
             }
         } else if (sim->state == SC_LEG_SEARCH && sim->touched) {
-            /* a surface found: the foot plants on it once it has got there, three frames at
-               most */
+            /* a surface found: the foot plants on it once it has got there, turning faster after
+               WAIT_FRAMES; after GIVE_UP_FRAMES the search goes on */
             sim->touch_wait += dt;
             if (foot_can_plant(c, i, position, rotation, sim->touch_point, sim->touch_normal,
                                !waited(sim, env, WAIT_FRAMES))) {
@@ -1276,6 +1276,16 @@ static int segments_enter_surface(const sc_creature_env *env, const sc_vec3 *poi
     return 0;
 }
 
+/* the largest turn of a joint of leg from its last frame's angles to angles, radians */
+static double largest_turn(const sc_creature *c, int i, const double *angles)
+{
+    const double *before = c->legs[i].previous_angles;
+    double largest = 0;
+    for (int j = 0; j < c->model->legs[i].info.joint_count; j++)
+        largest = fmax(largest, fabs(angles[j] - before[j]));
+    return largest;
+}
+
 /* the pose of leg moved from its last frame's angles straight in joint space toward angles, as far
    as MAX_JOINT_STEP allows and its segments stay out of surfaces (or, where no such pose is, as far
    as MAX_JOINT_STEP allows); 1 with the pose and its end effector when angles turn some joint
@@ -1286,9 +1296,7 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
 {
     const sc_model_leg *leg = &c->model->legs[i];
     const double *before = c->legs[i].previous_angles;
-    double largest = 0;
-    for (int j = 0; j < leg->info.joint_count; j++)
-        largest = fmax(largest, fabs(angles[j] - before[j]));
+    double largest = largest_turn(c, i, angles);
     if (largest <= MAX_JOINT_STEP)
         return 0;
     /* as far as allowed, or where that takes a segment into a surface a shorter way, down to
@@ -1436,14 +1444,11 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         result.end = limited_end;
         result.error = v3_dist(limited_end, target);
     }
-    /* a planted leg that may neither let go nor turn so fast holds the body back */
-    int too_fast = 0;
-    if (planted && !may_release && !c->legs[i].just_planted) {
-        const double *before = c->legs[i].previous_angles;
-        for (int j = 0; j < leg->info.joint_count; j++)
-            too_fast |= fabs(angles[j] - before[j]) > MAX_JOINT_STEP;
-    }
-    c->legs[i].cuts_through = cuts_through || too_fast;
+    /* a planted leg held only through a surface, or only by turning faster than a leg may while
+       it may not let go, holds the body back */
+    int too_fast = planted && !may_release && !c->legs[i].just_planted &&
+                   largest_turn(c, i, angles) > MAX_JOINT_STEP;
+    c->legs[i].holds_back = cuts_through || too_fast;
     c->legs[i].unreachable =
         result.error > UNREACHABLE_SHARE * leg->info.length * c->scale || cuts_through;
     c->legs[i].shortfall = v3_sub(target, result.end);
@@ -1464,22 +1469,21 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
         memcpy(previous[i], c->legs[i].previous_angles, sizeof previous[i]);
     }
     double error[SC_MAX_LEGS];
-    int unholdable = 0, cutting = 0;
+    int unholdable = 0, holding_back = 0;
     for (int i = 0; i < n; i++) {
         error[i] = solve_leg(c, env, i, position, rotation, unholdable);
         unholdable += c->legs[i].state == SC_LEG_STANCE &&
                       error[i] > RELEASE_SHARE * m->legs[i].info.length * c->scale;
-        cutting += c->legs[i].cuts_through;
+        holding_back += c->legs[i].holds_back;
     }
-    /* limb integrity: a body that moved where planted feet can neither be held (or only through
-       a surface) nor let go (fewer than half would stay planted) goes back to where it stood a
-       frame earlier */
-    /* ... and for a leg cutting through a surface, for CUT_HOLD_FRAMES in a row at most: a leg
-       that cannot step clear would otherwise hold the body for good */
+    /* limb integrity: a body that moved where planted feet can neither be held nor let go (fewer
+       than half would stay planted) goes back to where it stood a frame earlier; so does one that
+       a leg holds back (solve_leg), for HOLD_BACK_FRAMES in a row at most: a leg that cannot
+       step clear would otherwise hold the body for good */
     int too_many = unholdable > 0 && unholdable > anchored_count(c) - (n + 1) / 2;
-    int cut = cutting > 0 && c->held_back < CUT_HOLD_FRAMES;
-    c->held_back = cut ? c->held_back + 1 : 0;
-    if ((too_many || cut) && c->settled) {
+    int held = holding_back > 0 && c->held_back < HOLD_BACK_FRAMES;
+    c->held_back = held ? c->held_back + 1 : 0;
+    if ((too_many || held) && c->settled) {
         position = c->settled_position;
         rotation = c->settled_rotation;
         sc_physics_set_position(env->physics, c->body, position);

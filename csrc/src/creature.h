@@ -17,7 +17,7 @@ typedef struct sc_leg_sim {
     int body;          /* physics handle of the target node (a sphere of foot_radius) */
     int pending;       /* the gait or a reflex asked this leg to step */
     int unreachable;   /* the last IK solve could not put the foot on its target */
-    int cuts_through;  /* planted, and its only holding pose takes a segment through a surface */
+    int holds_back;    /* planted, and held only through a surface or by too fast a turn */
     sc_vec3 shortfall; /* target minus the foot the last IK solve reached, world */
     sc_vec3 reached;   /* the foot the last IK solve reached, world */
     sc_vec3 contact;   /* last contact point (foot on the surface) */
@@ -81,7 +81,7 @@ typedef struct sc_creature {
     double orient_swing_period;  /* seconds between updates while a leg swings; 0: none */
     double orient_clock;         /* seconds since the last update while a leg swings */
     int settled;                 /* 1 once a pose has been solved with every planted foot held */
-    int held_back;               /* frames in a row the body was sent back for a cutting leg */
+    int held_back;               /* frames in a row a leg held the body back (solve_pose) */
     whisker_contact whiskers[3]; /* front, middle, back; queried once a frame */
     int whiskers_valid;
     double whisker_age; /* seconds since the whiskers' last query */

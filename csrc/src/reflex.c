@@ -8,16 +8,18 @@
 #define SEARCH_PROBES_PER_RING 6
 #define SEARCH_RINGS 4
 
-/* whether the coxa sees point: nothing lies between them. A probe inside a solid finds its faces
-   from within, facing the probe; what the coxa cannot see the leg cannot hold */
-static int seen_from(const sc_creature_env *env, sc_vec3 coxa, sc_vec3 point, double margin)
+/* whether a leg from coxa may hold the surface at point: it faces the coxa, lies within reach,
+   and the coxa sees it (nothing lies between them short of margin). A probe inside a solid finds
+   its faces from within, facing the probe; what the coxa cannot see the leg cannot hold */
+static int holdable(const sc_creature_env *env, sc_vec3 coxa, sc_vec3 point, sc_vec3 normal,
+                    double reach, double margin)
 {
     sc_vec3 d = v3_sub(point, coxa);
     double distance = v3_len(d), t;
-    if (distance <= margin)
-        return 1;
-    return !sc_query_raycast(env->query, coxa, v3_scale(d, 1.0 / distance), distance - margin, &t,
-                             NULL);
+    if (v3_dot(normal, d) >= 0 || distance > reach)
+        return 0;
+    return distance <= margin || !sc_query_raycast(env->query, coxa, v3_scale(d, 1.0 / distance),
+                                                   distance - margin, &t, NULL);
 }
 
 int sc_reflex_search(sc_creature *c, const sc_creature_env *env, int leg_index, sc_vec3 position,
@@ -46,17 +48,16 @@ int sc_reflex_search(sc_creature *c, const sc_creature_env *env, int leg_index, 
     sc_vec3 hit, normal;
     double t;
     sc_vec3 from = v3_madd(probe, up, 0.3 * length);
+    double margin = 2 * c->foot_radius;
     if (sc_query_nearest(env->query, probe, radius, &hit, &normal) &&
-        v3_dot(normal, v3_sub(coxa, hit)) > 0 && v3_dist(coxa, hit) <= reach &&
-        seen_from(env, coxa, hit, 2 * c->foot_radius)) {
+        holdable(env, coxa, hit, normal, reach, margin)) {
         *out_point = hit;
         *out_normal = normal;
         return 1;
     }
     if (sc_query_raycast(env->query, from, v3_scale(up, -1), 1.5 * length, &t, &normal)) {
         hit = v3_madd(from, up, -t);
-        if (v3_dot(normal, v3_sub(coxa, hit)) > 0 && v3_dist(coxa, hit) <= reach &&
-            seen_from(env, coxa, hit, 2 * c->foot_radius)) {
+        if (holdable(env, coxa, hit, normal, reach, margin)) {
             *out_point = hit;
             *out_normal = normal;
             return 1;
