@@ -40,6 +40,11 @@
 /* the share of the body's mass in one leg, whose momentum a swinging foot passes to a prop it
    runs into */
 #define LEG_MASS_SHARE 0.05
+/* early in its swing (before this phase) a target node kept off the surface its foot left (one
+   whose normal is within LEAVING_COS of it) by this share of the leg's length */
+#define LEAVING_PHASE 0.25
+#define LEAVING_COS 0.95
+#define HOVER_SHARE 0.02
 /* a foot waiting on a surface for its leg plants with a quicker turn after this many frames,
    and gives up after this many when its leg still cannot get there */
 #define WAIT_FRAMES 3.0
@@ -782,6 +787,11 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
             sim->clear_to = goal;
             if (found[k] && v3_dot(dir, n) < 0) {
                 double into = -(distance + c->foot_radius - t) * v3_dot(dir, n);
+                /* early in the swing, a node running into the surface its foot leaves (a riser, a
+                   wall it stood on) stays clear of it: a foot brushing along that surface would
+                   look planted while it moves */
+                if (sim->phase < LEAVING_PHASE && v3_dot(n, sim->normal) > LEAVING_COS)
+                    into += HOVER_SHARE * m->legs[i].info.length * c->scale;
                 goal = v3_madd(goal, n, into);
                 /* a foot swung into a loose prop kicks it: the leg pushes the prop's surface
                    along until it gives way as fast as the foot comes on */

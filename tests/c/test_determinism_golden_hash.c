@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x017730ff5c53156bULL},
-    {"Clang-Debug", 0x017730ff5c53156bULL},
+    {"GNU-Release", 0xb4f4dbaf335d497bULL},
+    {"Clang-Debug", 0xb4f4dbaf335d497bULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
