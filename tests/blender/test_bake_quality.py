@@ -12,9 +12,11 @@ from helpers import add_goal_empty, bake, build_scene, import_rig, measure
 
 FRAMES = (1, 600)        # 10 s at 60 fps
 ARRIVE = 0.02            # metres
-# the stairs are an open acceptance check until the core climbs them (see the issue notes)
-SCENES = ("flat", "flat_turn", pytest.param("stairs", marks=pytest.mark.open))
 SCENE_NAMES = ("flat", "flat_turn", "stairs")
+SCENES = SCENE_NAMES
+# on the stairs the feet hold and stay planted; leg depth at the steps' edges, the body's
+# clearance over them and the time to the top are open checks (see the issue notes)
+SCENES_STAIRS_OPEN = ("flat", "flat_turn", pytest.param("stairs", marks=pytest.mark.open))
 
 
 @pytest.fixture(scope="module")
@@ -54,7 +56,7 @@ def test_planted_feet_do_not_slide(takes, scene):
         f"{q.max_slide_fraction * 100:.2f} % of its leg")
 
 
-@pytest.mark.parametrize("scene", SCENES)
+@pytest.mark.parametrize("scene", SCENES_STAIRS_OPEN)
 def test_no_leg_goes_below_the_surface(takes, scene):
     _, samples, q, _ = takes[scene]
     assert q.max_depth_fraction < 0.01, (
@@ -72,7 +74,7 @@ def test_half_the_feet_are_planted_every_frame(takes, scene):
     assert np.max(q.contact_offset) < 0.01 * np.min(q.leg_lengths), "feet reach the surface"
 
 
-@pytest.mark.parametrize("scene", SCENES)
+@pytest.mark.parametrize("scene", SCENES_STAIRS_OPEN)
 def test_body_follows_the_surface(takes, scene):
     geometry, samples, q, elev = takes[scene]
     clearance = samples.root_clearance
@@ -97,7 +99,7 @@ def test_body_follows_the_surface(takes, scene):
         assert samples.root[-1, 2] > top, "the body ends on the top landing"
 
 
-@pytest.mark.parametrize("scene", SCENES)
+@pytest.mark.parametrize("scene", SCENES_STAIRS_OPEN)
 def test_goal_is_reached(takes, scene):
     geometry, samples, q, elev = takes[scene]
     distance = np.linalg.norm(samples.root - np.asarray(geometry.goal), axis=1)
