@@ -18,6 +18,17 @@ find_package(embree 3 REQUIRED)
 find_path(JSMN_INCLUDE_DIR jsmn.h REQUIRED)
 
 add_compile_options(-Wall -Wextra)
+# no errno from the math functions: sqrt and friends inline; results are bit for bit the same
+add_compile_options(-fno-math-errno)
+# link-time optimisation for release builds: the adapters' small accessors inline across files
+# (the golden determinism hash is the same with and without it)
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT SCUTTLE_SANITIZE AND NOT SCUTTLE_FUZZ)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT SCUTTLE_IPO OUTPUT SCUTTLE_IPO_ERROR LANGUAGES C)
+  if(SCUTTLE_IPO)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+  endif()
+endif()
 if(SCUTTLE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

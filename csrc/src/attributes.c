@@ -358,7 +358,11 @@ const sc_joint_attr *sc_attributes_joint(const sc_attributes *attributes, int le
 {
     if (!attributes || !segment || leg < 0 || leg >= attributes->leg_count || leg >= SC_MAX_LEGS)
         return NULL;
-    if (strnlen(segment, SC_ATTR_NAME_MAX) >= SC_ATTR_NAME_MAX)
+    /* a name no longer than the stored ones (counted up to the bound, never past its end) */
+    size_t length = 0;
+    while (length < SC_ATTR_NAME_MAX && segment[length])
+        length++;
+    if (length >= SC_ATTR_NAME_MAX)
         return NULL;
     const sc_leg_attr *l = &attributes->legs[leg];
     int count = l->joint_count < SC_MAX_LEG_JOINTS ? l->joint_count : SC_MAX_LEG_JOINTS;

@@ -1,6 +1,8 @@
 /* Benchmark (not a test): microseconds per creature-step at 60 Hz for 1, 16 and 256 huntsmen on
    rock fields of about 2, 10k and 100k triangles; ratios against the 2-triangle baseline of the
-   same run show how cost grows with triangles. */
+   same run show how cost grows with triangles. Each figure is the fastest of RUNS identical
+   takes (the same world, creatures and frames), since the machines this runs on slow down by up
+   to 1.5x for minutes at a time; the slowest run is printed beside it. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,6 +10,9 @@
 
 #include "scenes.h"
 #include "testing.h"
+
+/* identical takes timed per figure */
+#define RUNS 5
 
 /* a rough rock field: a height field of n x n quads over size x size metres, bumps of a few cm */
 static test_mesh rock_field(int n, double size)
@@ -80,15 +85,22 @@ int main(int argc, char **argv)
     for (int g = 0; g < 3; g++)
         meshes[g] = rock_field(grids[g], 4.0);
     double table[3][3];
-    printf("scuttle step benchmark: huntsman, 60 Hz frames, 4 substeps, one core\n");
-    printf("%-12s %10s %12s %14s %10s\n", "triangles", "creatures", "us/creature", "ratio to flat",
-           "frames");
+    printf("scuttle step benchmark: huntsman, 60 Hz frames, 4 substeps, one core, fastest of %d runs\n",
+           RUNS);
+    printf("%-12s %10s %12s %14s %10s %12s\n", "triangles", "creatures", "us/creature",
+           "ratio to flat", "frames", "slowest run");
     for (int g = 0; g < 3; g++) {
         for (int c = 0; c < 3; c++) {
             int frames = counts[c] >= 256 ? 60 : 240;
-            table[g][c] = measure(model, &meshes[g], counts[c], frames);
-            printf("%-12d %10d %12.2f %14.2f %10d\n", meshes[g].triangle_count, counts[c],
-                   table[g][c], table[g][c] / table[0][c], frames);
+            double fastest = HUGE_VAL, slowest = 0;
+            for (int run = 0; run < RUNS; run++) {
+                double us = measure(model, &meshes[g], counts[c], frames);
+                fastest = fmin(fastest, us);
+                slowest = fmax(slowest, us);
+            }
+            table[g][c] = fastest;
+            printf("%-12d %10d %12.2f %14.2f %10d %12.2f\n", meshes[g].triangle_count, counts[c],
+                   table[g][c], table[g][c] / table[0][c], frames, slowest);
         }
     }
     printf("growth 1 -> 256 creatures on %d triangles: %.2fx per creature\n",
