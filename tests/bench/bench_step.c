@@ -91,7 +91,7 @@ int main(int argc, char **argv)
            "ratio to flat", "frames", "slowest run");
     for (int g = 0; g < 3; g++) {
         for (int c = 0; c < 3; c++) {
-            int frames = counts[c] >= 256 ? 60 : 240;
+            int frames = counts[c] >= 256 ? 120 : 240;
             double fastest = HUGE_VAL, slowest = 0;
             for (int run = 0; run < RUNS; run++) {
                 double us = measure(model, &meshes[g], counts[c], frames);
