@@ -45,6 +45,9 @@
 #define LEAVING_PHASE 0.25
 #define LEAVING_COS 0.95
 #define HOVER_SHARE 0.02
+/* the share of its speed the body gives up by the time it reaches an edge where the ground ends
+   (in proportion as it nears it): it tips over the edge rather than run on past it */
+#define EDGE_SLOW 0.8
 /* a foot waiting on a surface for its leg plants with a quicker turn after this many frames,
    and gives up after this many when its leg still cannot get there */
 #define WAIT_FRAMES 3.0
@@ -631,6 +634,7 @@ static void look_ahead(sc_creature *c, const sc_creature_env *env, sc_vec3 posit
     double elev = m->attributes.init_elev * c->scale;
     sc_vec3 n;
     c->ahead_share = 0;
+    c->ahead_edge = 0;
     /* a wall in front */
     if (sc_query_raycast(env->query, position, forward, reach, &t, &n)) {
         if (v3_dot(n, forward) < 0 && v3_dot(n, up) < AHEAD_COS) {
@@ -660,6 +664,7 @@ static void look_ahead(sc_creature *c, const sc_creature_env *env, sc_vec3 posit
         v3_dot(n, up) < AHEAD_COS) {
         c->ahead_normal = n;
         c->ahead_share = 1.0 - hi / reach;
+        c->ahead_edge = 1;
     }
 }
 
@@ -871,6 +876,9 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
     /* once a frame the body looks ahead for a surface across its way */
     if (refresh)
         look_ahead(c, env, position, rotation);
+    /* nearing an edge where the ground ends, the body slows while it tips over it */
+    if (c->ahead_edge)
+        push_velocity = v3_scale(push_velocity, 1.0 - EDGE_SLOW * c->ahead_share);
     /* the hull's contacts run only when a whisker feels a surface near enough to touch it:
        Embree's point queries are the broad phase in front of ODE's narrow phase */
     sc_physics_set_colliding(env->physics, c->body, nearest < HULL_GATE_SHARE * target);

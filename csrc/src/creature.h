@@ -75,6 +75,7 @@ typedef struct sc_creature {
     sc_vec3 target_up;    /* orientation module: up the anchored feet ask for */
     sc_vec3 ahead_normal; /* a surface across the way ahead, within the front legs' reach */
     double ahead_share;   /* how near it is: 1 at the body, 0 at the reach or with none */
+    int ahead_edge;       /* that surface lies past an edge where the ground ends ahead */
     sc_vec3 heading;      /* the last steering direction on the surface */
     int orient_accurate;  /* 1 when the last update used the weighted plane fit */
     sc_orient_mode orient_mode;

@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xb4f4dbaf335d497bULL},
-    {"Clang-Debug", 0xb4f4dbaf335d497bULL},
+    {"GNU-Release", 0x0f05955944b514e8ULL},
+    {"Clang-Debug", 0x0f05955944b514e8ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
