@@ -27,6 +27,8 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT SCUTTLE_SANITIZE AND NOT SCUTTLE_
   check_ipo_supported(RESULT SCUTTLE_IPO OUTPUT SCUTTLE_IPO_ERROR LANGUAGES C)
   if(SCUTTLE_IPO)
     set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+  else()
+    message(STATUS "scuttle: building without link-time optimisation: ${SCUTTLE_IPO_ERROR}")
   endif()
 endif()
 if(SCUTTLE_SANITIZE)

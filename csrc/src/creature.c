@@ -1319,11 +1319,11 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
         return 0;
     /* as far as allowed, or where that takes a segment into a surface a shorter way, down to
        staying put */
+    int n = leg->info.joint_count;
     double full = MAX_JOINT_STEP / largest;
     for (double share = full; share >= 0; share = share > 0.1 ? 0.5 * share : -1) {
-        double step = share > 0.1 ? share : 0;
-        for (int j = 0; j < leg->info.joint_count; j++)
-            limited[j] = before[j] + step * (angles[j] - before[j]);
+        for (int j = 0; j < n; j++)
+            limited[j] = before[j] + (share > 0.1 ? share : 0) * (angles[j] - before[j]);
         sc_vec3 points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
         int count =
             sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, limited, points);
@@ -1333,11 +1333,9 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
         }
     }
     /* no such pose is clear of the surfaces: the full turn allowed, rather than a snap */
-    for (int j = 0; j < leg->info.joint_count; j++)
+    for (int j = 0; j < n; j++)
         limited[j] = before[j] + full * (angles[j] - before[j]);
-    sc_vec3 points[SC_MAX_LEG_JOINTS + 1];
-    int count = sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, limited, points);
-    *end = points[count - 1];
+    *end = sc_ik_leg_end(c->model, i, parent_pos, parent_rot, c->scale, limited);
     return 1;
 }
 

@@ -85,7 +85,8 @@ int main(int argc, char **argv)
     for (int g = 0; g < 3; g++)
         meshes[g] = rock_field(grids[g], 4.0);
     double table[3][3];
-    printf("scuttle step benchmark: huntsman, 60 Hz frames, 4 substeps, one core, fastest of %d runs\n",
+    printf("scuttle step benchmark: huntsman, 60 Hz frames, 4 substeps, one core, fastest of %d "
+           "runs\n",
            RUNS);
     printf("%-12s %10s %12s %14s %10s %12s\n", "triangles", "creatures", "us/creature",
            "ratio to flat", "frames", "slowest run");
