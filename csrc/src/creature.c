@@ -40,6 +40,8 @@
 /* the share of the body's mass in one leg, whose momentum a swinging foot passes to a prop it
    runs into */
 #define LEG_MASS_SHARE 0.05
+/* a leg segment ending less than this share of a foot radius past a surface does not cut it */
+#define SHALLOW_SHARE 0.25
 /* early in its swing (before this phase) a target node kept off the surface its foot left (one
    whose normal is within LEAVING_COS of it) by this share of the leg's length */
 #define LEAVING_PHASE 0.25
@@ -199,6 +201,22 @@ static void anchor(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 
     sc_physics_set_position(env->physics, sim->body, v3_madd(point, normal, c->foot_radius));
     sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
     sc_physics_set_held(env->physics, sim->body, 1);
+}
+
+/* undoes this frame's anchoring of leg: its node rests on the foothold, where it waits for the
+   foot to catch up (a foot that was already waiting there goes on counting its wait) */
+static void unplant(sc_creature *c, const sc_creature_env *env, int leg)
+{
+    sc_leg_sim *sim = &c->legs[leg];
+    sim->state = SC_LEG_SWING;
+    sim->just_planted = 0;
+    if (!sim->touched)
+        sim->touch_wait = 0;
+    sim->touched = 1;
+    sim->touch_point = sim->contact;
+    sim->touch_normal = sim->normal;
+    sim->prop = -1;
+    sc_physics_set_held(env->physics, sim->body, 0);
 }
 
 sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creature_def *def,
@@ -1264,28 +1282,32 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
     }
 }
 
-/* whether the chain of count points passes into a surface from its front, short of margin before
-   its end (where a foot meets the surface it stands on); the first such point and its normal go
-   to *hit and *normal */
-static int segments_enter_surface(const sc_creature_env *env, const sc_vec3 *points, int count,
-                                  double margin, sc_vec3 *hit, sc_vec3 *normal)
+/* whether the chain of count points passes into a surface from its front, short of two foot radii
+   before its end (where a foot meets the surface it stands on) and deeper than SHALLOW_SHARE of a
+   foot radius (a joint resting on the surface it lies along, within the IK's tolerance, does not
+   count); the first such point and its normal go to *hit and *normal */
+static int segments_enter_surface(const sc_creature *c, const sc_creature_env *env,
+                                  const sc_vec3 *points, int count, sc_vec3 *hit, sc_vec3 *normal)
 {
     /* the segments' rays go out together */
     sc_vec3 dirs[SC_MAX_LEG_JOINTS], normals[SC_MAX_LEG_JOINTS];
-    double until[SC_MAX_LEG_JOINTS], t[SC_MAX_LEG_JOINTS];
+    double lengths[SC_MAX_LEG_JOINTS], until[SC_MAX_LEG_JOINTS], t[SC_MAX_LEG_JOINTS];
     int found[SC_MAX_LEG_JOINTS];
     int segments = count - 1 < SC_MAX_LEG_JOINTS ? count - 1 : SC_MAX_LEG_JOINTS;
     if (segments < 1)
         return 0;
+    double margin = 2 * c->foot_radius, shallow = SHALLOW_SHARE * c->foot_radius;
     for (int k = 0; k < segments; k++) {
         sc_vec3 d = v3_sub(points[k + 1], points[k]);
-        double length = v3_len(d);
-        until[k] = length < 1e-12 ? 0 : (k + 2 == count ? length - margin : length);
-        dirs[k] = length < 1e-12 ? v3(0, 0, 1) : v3_scale(d, 1.0 / length);
+        lengths[k] = v3_len(d);
+        until[k] = lengths[k] < 1e-12 ? 0 : (k + 2 == count ? lengths[k] - margin : lengths[k]);
+        dirs[k] = lengths[k] < 1e-12 ? v3(0, 0, 1) : v3_scale(d, 1.0 / lengths[k]);
     }
     sc_query_raycast_many(env->query, segments, points, dirs, until, found, t, normals, NULL);
     for (int k = 0; k < segments; k++) {
-        if (found[k] && v3_dot(normals[k], dirs[k]) < 0) {
+        double into = -v3_dot(normals[k], dirs[k]);
+        /* how deep the segment's end lies past the surface's plane */
+        if (found[k] && into > 0 && into * (lengths[k] - t[k]) > shallow) {
             *hit = v3_madd(points[k], dirs[k], t[k]);
             *normal = normals[k];
             return 1;
@@ -1327,7 +1349,13 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
         sc_vec3 points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
         int count =
             sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, limited, points);
-        if (!segments_enter_surface(env, points, count, 2 * c->foot_radius, &hit, &hit_normal)) {
+        /* a planted foot the turn cannot hold is not pushed into the surface it stands on */
+        const sc_leg_sim *sim = &c->legs[i];
+        double sunk = sim->state == SC_LEG_STANCE
+                          ? -v3_dot(v3_sub(points[count - 1], sim->contact), sim->normal)
+                          : 0;
+        if (sunk <= SHALLOW_SHARE * c->foot_radius &&
+            !segments_enter_surface(c, env, points, count, &hit, &hit_normal)) {
             *end = points[count - 1];
             return 1;
         }
@@ -1410,7 +1438,7 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         sc_vec3 points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
         int count =
             sc_ik_result_points(c->model, i, &parent_pos, &parent_rot, c->scale, &result, points);
-        if (segments_enter_surface(env, points, count, 2 * c->foot_radius, &hit, &hit_normal)) {
+        if (segments_enter_surface(c, env, points, count, &hit, &hit_normal)) {
             double retry[SC_MAX_LEG_JOINTS];
             memcpy(retry, angles, sizeof retry);
             sc_ik_def around = def;
@@ -1424,8 +1452,7 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
             int holds =
                 c->legs[i].state != SC_LEG_STANCE ||
                 again.error <= fmax(result.error, RELEASE_SHARE * leg->info.length * c->scale);
-            if (holds && !segments_enter_surface(env, points, count, 2 * c->foot_radius, &hit,
-                                                 &hit_normal)) {
+            if (holds && !segments_enter_surface(c, env, points, count, &hit, &hit_normal)) {
                 memcpy(angles, retry, sizeof retry);
                 result = again;
             } else if (c->legs[i].state == SC_LEG_STANCE) {
@@ -1436,8 +1463,7 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
                 const double *before = c->legs[i].previous_angles;
                 count = sc_ik_leg_points(c->model, i, &parent_pos, &parent_rot, c->scale, before,
                                          points);
-                if (!segments_enter_surface(env, points, count, 2 * c->foot_radius, &hit,
-                                            &hit_normal)) {
+                if (!segments_enter_surface(c, env, points, count, &hit, &hit_normal)) {
                     memcpy(angles, before, sizeof(double) * (size_t)leg->info.joint_count);
                     result.end = points[count - 1];
                     result.error = v3_dist(result.end, target);
@@ -1511,6 +1537,19 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
             memcpy(c->legs[i].angles, angles[i], sizeof angles[i]);
             memcpy(c->legs[i].previous_angles, previous[i], sizeof previous[i]);
             error[i] = solve_leg(c, env, i, position, rotation, unholdable);
+            /* a foot that planted this frame against the body's new place and cannot be held
+               from the old one without a snap waits on its foothold instead, as a touched swing:
+               as long as half the feet stay planted, and until it has waited WAIT_FRAMES there
+               (then it plants with the snap, as a waiting foot does) */
+            sc_leg_sim *sim = &c->legs[i];
+            if (sim->just_planted && !(sim->touched && waited(sim, env, WAIT_FRAMES)) &&
+                largest_turn(c, i, sim->angles) > MAX_JOINT_STEP &&
+                (anchored_count(c) - 1) * 2 >= n) {
+                memcpy(sim->angles, angles[i], sizeof angles[i]);
+                memcpy(sim->previous_angles, previous[i], sizeof previous[i]);
+                unplant(c, env, i);
+                error[i] = solve_leg(c, env, i, position, rotation, unholdable);
+            }
             unholdable += c->legs[i].state == SC_LEG_STANCE &&
                           error[i] > RELEASE_SHARE * m->legs[i].info.length * c->scale;
         }
