@@ -1380,8 +1380,8 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     sc_vec3 target = foot_of(c, env, i, up);
     /* a foot catching up with its node on a surface comes down onto it from above, never
        dragging along the surface */
-    if (c->legs[i].state == SC_LEG_SWING && c->legs[i].touched) {
-        const sc_leg_sim *sim = &c->legs[i];
+    const sc_leg_sim *sim = &c->legs[i];
+    if (sim->state == SC_LEG_SWING && sim->touched) {
         double along = v3_len(v3_reject(v3_sub(sim->reached, sim->touch_point), sim->touch_normal));
         double lift = fmin(along, c->model->attributes.legs[i].max_height * c->scale);
         target = v3_madd(sim->touch_point, sim->touch_normal, lift);
@@ -1394,11 +1394,13 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         if (v3_len(out) > most)
             target = v3_madd(coxa, v3_norm(out), most);
     }
-    /* the knees stay above the surface the foot stands on (or last stood on) */
+    /* the knees stay above the surface the foot stands on, or is landing on (a swing's node
+       resting on the foothold it struck), or else last stood on */
+    int landing = sim->state == SC_LEG_SWING && sim->touched;
     sc_ik_def def = sc_default_ik_def();
     def.use_floor = 1;
-    def.floor_point = c->legs[i].contact;
-    def.floor_normal = c->legs[i].normal;
+    def.floor_point = landing ? sim->touch_point : sim->contact;
+    def.floor_normal = landing ? sim->touch_normal : sim->normal;
     /* a planted leg takes no fresh answer that would turn a joint faster than a leg in the air,
        unless that is the only way it keeps its foot where it stands */
     if (c->legs[i].state == SC_LEG_STANCE)

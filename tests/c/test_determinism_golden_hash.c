@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x0c616daa7f24deedULL},
-    {"Clang-Debug", 0x0c616daa7f24deedULL},
+    {"GNU-Release", 0xec1bce741a40aa57ULL},
+    {"Clang-Debug", 0xec1bce741a40aa57ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
