@@ -14,8 +14,8 @@ FRAMES = (1, 600)        # 10 s at 60 fps
 ARRIVE = 0.02            # metres
 SCENE_NAMES = ("flat", "flat_turn", "stairs")
 SCENES = SCENE_NAMES
-# on the stairs half the feet stay planted; slip, leg depth at the steps' edges, the body's
-# clearance over them and the time to the top are open checks (see the issue notes)
+# on the stairs half the feet stay planted, the body keeps to the steps and reaches the top; slip
+# and leg depth at the steps' edges are open checks (see the issue notes)
 SCENES_STAIRS_OPEN = ("flat", "flat_turn", pytest.param("stairs", marks=pytest.mark.open))
 
 
@@ -74,7 +74,7 @@ def test_half_the_feet_are_planted_every_frame(takes, scene):
     assert np.max(q.contact_offset) < 0.01 * np.min(q.leg_lengths), "feet reach the surface"
 
 
-@pytest.mark.parametrize("scene", SCENES_STAIRS_OPEN)
+@pytest.mark.parametrize("scene", SCENES)
 def test_body_follows_the_surface(takes, scene):
     geometry, samples, q, elev = takes[scene]
     clearance = samples.root_clearance
@@ -99,7 +99,7 @@ def test_body_follows_the_surface(takes, scene):
         assert samples.root[-1, 2] > top, "the body ends on the top landing"
 
 
-@pytest.mark.parametrize("scene", SCENES_STAIRS_OPEN)
+@pytest.mark.parametrize("scene", SCENES)
 def test_goal_is_reached(takes, scene):
     geometry, samples, q, elev = takes[scene]
     distance = np.linalg.norm(samples.root - np.asarray(geometry.goal), axis=1)
