@@ -203,22 +203,6 @@ static void anchor(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 
     sc_physics_set_held(env->physics, sim->body, 1);
 }
 
-/* undoes this frame's anchoring of leg: its node rests on the foothold, where it waits for the
-   foot to catch up (a foot that was already waiting there goes on counting its wait) */
-static void unplant(sc_creature *c, const sc_creature_env *env, int leg)
-{
-    sc_leg_sim *sim = &c->legs[leg];
-    sim->state = SC_LEG_SWING;
-    sim->just_planted = 0;
-    if (!sim->touched)
-        sim->touch_wait = 0;
-    sim->touched = 1;
-    sim->touch_point = sim->contact;
-    sim->touch_normal = sim->normal;
-    sim->prop = -1;
-    sc_physics_set_held(env->physics, sim->body, 0);
-}
-
 sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creature_def *def,
                            const sc_creature_env *env, char *err, size_t err_len)
 {
@@ -1064,6 +1048,20 @@ static void rest_node_on(sc_creature *c, const sc_creature_env *env, int leg, sc
     sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
 }
 
+/* undoes this frame's anchoring of leg: its node rests on the foothold, where it waits for the
+   foot to catch up (a foot that was already waiting there goes on counting its wait) */
+static void unplant(sc_creature *c, const sc_creature_env *env, int leg)
+{
+    sc_leg_sim *sim = &c->legs[leg];
+    double wait = sim->touched ? sim->touch_wait : 0;
+    sim->state = SC_LEG_SWING;
+    sim->just_planted = 0;
+    sim->prop = -1;
+    sc_physics_set_held(env->physics, sim->body, 0);
+    rest_node_on(c, env, leg, sim->contact, sim->normal);
+    sim->touch_wait = wait;
+}
+
 /* a swing may anchor after a share of its path and two animation frames */
 static int swing_long_enough(const sc_leg_sim *sim, const sc_creature_env *env)
 {
@@ -1544,7 +1542,7 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
                as long as half the feet stay planted, and until it has waited WAIT_FRAMES there
                (then it plants with the snap, as a waiting foot does) */
             sc_leg_sim *sim = &c->legs[i];
-            if (sim->just_planted && !(sim->touched && waited(sim, env, WAIT_FRAMES)) &&
+            if (sim->just_planted && !waited(sim, env, WAIT_FRAMES) &&
                 largest_turn(c, i, sim->angles) > MAX_JOINT_STEP &&
                 (anchored_count(c) - 1) * 2 >= n) {
                 memcpy(sim->angles, angles[i], sizeof angles[i]);
