@@ -201,9 +201,9 @@ def _build_scene(name: str):
         raise CliError(str(exc)) from None
     collection = bpy.data.collections.new("Scuttle Environment")
     bpy.context.scene.collection.children.link(collection)
-    build_geometry(bpy.context, geometry, collection)
+    _, route = build_geometry(bpy.context, geometry, collection)
     bpy.context.scene["scuttle_scene"] = name
-    return geometry, collection
+    return geometry, collection, route
 
 
 def _import_rig(rig: str, scale: float = 1.0, skin: bool = True, up: str = "+Y",
@@ -321,11 +321,11 @@ def cmd_bake(args) -> int:
         raise CliError("several creatures in a built-in scene need a --start each")
 
     # the scene and the creatures
-    geometry = None
+    geometry = route = None
     collection = None
     if args.scene:
         _clear_startup_scene()
-        geometry, collection = _build_scene(args.scene)
+        geometry, collection, route = _build_scene(args.scene)
     if args.environment:
         collection = bpy.data.collections.get(args.environment)
         if collection is None:
@@ -377,10 +377,14 @@ def cmd_bake(args) -> int:
                                    "X,Y,Z point")
         elif args.speed is not None or headings[index] is not None:
             options.steering = "VELOCITY"
+        elif route is not None:
+            options.steering, options.path = "PATH", route
         elif geometry is not None:
             options.steering, options.goal_point = "GOAL", geometry.goal
         if geometry is not None and starts[index] is None and not rigs:
             options.start = geometry.start
+            if headings[index] is None:
+                options.heading = geometry.heading
         group.append((armature, options))
 
     try:

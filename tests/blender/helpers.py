@@ -9,7 +9,9 @@ from conftest import rig_path
 
 def build_scene(name: str, scale: float = 1.0):
     """Adds a built-in scene's meshes and props (rigid bodies, materials named after their
-    physical materials) to a new collection 'Environment'; returns (geometry, collection). A scale other than 1 scales the geometry, start and goal about the origin."""
+    physical materials) to a new collection 'Environment', and its route curve if it has one;
+    returns (geometry, collection). A scale other than 1 scales the geometry, start, goal and
+    route about the origin."""
     from scuttle.blender.scene import build_geometry
     from scuttle.io import scenes
 
@@ -21,6 +23,8 @@ def build_scene(name: str, scale: float = 1.0):
             mesh.positions = mesh.positions * scale
         geometry.start = tuple(float(v) * scale for v in geometry.start)
         geometry.goal = tuple(float(v) * scale for v in geometry.goal)
+        if geometry.route is not None:
+            geometry.route = geometry.route * scale
     collection = bpy.data.collections.new("Environment")
     bpy.context.scene.collection.children.link(collection)
     build_geometry(bpy.context, geometry, collection)

@@ -6,7 +6,8 @@ never from the core's report.
 A cell is species × scene × scale. At scale 10 the scene's geometry, start and goal are scaled
 by 10 about the origin and the armature's scale (the creature scale the bake passes to the core)
 is 10. The creature starts at the scene's start and heading and walks to the scene's goal, on
-the far surface. Every cell is baked once (seed 3, 60 fps) and measured once; its seven checks
+the far surface (along the scene's route with path steering where it has one: the torus knot).
+Every cell is baked once (seed 3, 60 fps) and measured once; its seven checks
 then read the cached measurement. Test ids are ``species-scene-scale-metric``, e.g.
 ``huntsman-wall-1-slip``. Metrics (io/metrics.py, ``scenario_checks``):
 
@@ -24,8 +25,8 @@ then read the cached measurement. Test ids are ``species-scene-scale-metric``, e
 - rotation: no bone turns by more than 30° between two frames (every bone relative to its
   parent, the root relative to the armature).
 
-Take length: the route (|Δx| + |Δy| + |Δz| from start to goal, the arc along the knot on the
-torus knot) at the preset's MaxSpeed, × 2 + 2 s, at most 40 s, all × √scale because the core
+Take length: the route (|Δx| + |Δy| + |Δz| from start to goal, the length of the scene's route
+on the torus knot) at the preset's MaxSpeed, × 2 + 2 s, at most 40 s, all × √scale because the core
 scales times by √scale (docs/architecture.md, "Scale"). MaxSpeed is a top speed: the creatures
 cruise at 60-75 % of it, and at the pace their strides allow where a swing would otherwise span
 fewer than three frames; the slow species (MaxSpeed 0.1 m/s) need 20-30 s for the longer routes,
@@ -329,14 +330,10 @@ def _params():
 
 def route_length(geometry, scale: float) -> float:
     """Length of the way from the scene's start to its goal over the surfaces (the scene scaled
-    by scale)."""
+    by scale): along its route where it has one, else |Δx| + |Δy| + |Δz|."""
+    if geometry.route is not None:
+        return float(np.linalg.norm(np.diff(geometry.route, axis=0), axis=1).sum())
     start, goal = np.asarray(geometry.start), np.asarray(geometry.goal)
-    if geometry.name == "torus_knot":
-        from scuttle.io import scenes
-
-        arc = scenes.torus_knot_points() * scale
-        arc = arc[: len(arc) // 3 + 1]
-        return float(np.linalg.norm(np.diff(arc, axis=0), axis=1).sum())
     return float(np.abs(goal - start).sum())
 
 
@@ -397,9 +394,14 @@ def measure_cell(species: str, scene: str, scale: int) -> dict:
     seconds = take_seconds(route, armature.scuttle.max_speed, scale)
     frames = (1, 1 + int(round(seconds * FPS)))
     arrive = ARRIVE * scale
-    bake(armature, frames, seed=SEED, goal=",".join(f"{v:.9g}" for v in geometry.goal),
-         fps=FPS, environment=collection, arrive_radius=arrive, steering="GOAL",
-         use_heading=True, heading=math.radians(geometry.heading), speed=0.0)
+    steer = dict(environment=collection, arrive_radius=arrive, use_heading=True,
+                 heading=math.radians(geometry.heading), speed=0.0)
+    if geometry.route is not None:
+        bake(armature, frames, seed=SEED, fps=FPS, steering="PATH",
+             path=bpy.data.objects[f"{geometry.name} route"], **steer)
+    else:
+        bake(armature, frames, seed=SEED, goal=",".join(f"{v:.9g}" for v in geometry.goal),
+             fps=FPS, steering="GOAL", **steer)
     baked = time.perf_counter()
     samples = measure_scenario(armature, range(frames[0], frames[1] + 1))
     rest_height = armature.scuttle.init_elev * scale

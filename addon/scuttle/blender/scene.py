@@ -167,11 +167,28 @@ def add_prop_object(context: bpy.types.Context, prop,
     return obj
 
 
+def add_route_object(context: bpy.types.Context, name: str,
+                     points: np.ndarray) -> bpy.types.Object:
+    """A poly curve through points (N, 3), linked to the scene's own collection (outside any
+    environment collection, so it is a route to follow, not a surface)."""
+    curve = bpy.data.curves.new(name, "CURVE")
+    curve.dimensions = "3D"
+    spline = curve.splines.new("POLY")
+    spline.points.add(len(points) - 1)
+    coords = np.hstack([np.asarray(points, dtype=np.float64), np.ones((len(points), 1))])
+    spline.points.foreach_set("co", coords.astype(np.float32).ravel())
+    obj = bpy.data.objects.new(name, curve)
+    context.scene.collection.objects.link(obj)
+    return obj
+
+
 def build_geometry(context: bpy.types.Context, geometry,
-                   collection: bpy.types.Collection) -> list[bpy.types.Object]:
+                   collection: bpy.types.Collection) -> tuple[list[bpy.types.Object],
+                                                               bpy.types.Object | None]:
     """Creates a built-in scene (io.scenes.SceneGeometry) in collection, which must be linked
     to the scene: a mesh object per static mesh and a rigid-body object per prop, each with the
-    Blender material named after its physical material. Returns the new objects."""
+    Blender material named after its physical material, and the scene's route as a curve
+    ('<scene> route') where it has one. Returns (the surface objects, the route or None)."""
     objects = []
     for mesh in geometry.meshes:
         obj = add_mesh_object(context, mesh, collection)
@@ -180,5 +197,8 @@ def build_geometry(context: bpy.types.Context, geometry,
         objects.append(obj)
     for prop in geometry.props:
         objects.append(add_prop_object(context, prop, collection))
+    route = None
+    if geometry.route is not None:
+        route = add_route_object(context, f"{geometry.name} route", geometry.route)
     context.view_layer.update()
-    return objects
+    return objects, route

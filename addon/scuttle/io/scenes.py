@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -122,7 +123,9 @@ def _revolve(name: str, profile: list[tuple[float, float]], sides: int) -> MeshD
 @dataclass
 class SceneGeometry:
     """A built-in scene: its meshes, its props and a suggested start, heading (degrees) and goal;
-    ``points`` names further starts and goals of the scene (such as the top of each pane)."""
+    ``points`` names further starts and goals of the scene (such as the top of each pane);
+    ``route``, where the way to the goal is not straight (along the torus knot), is a polyline
+    (N, 3) on the surfaces from the start to the goal, for path steering."""
 
     name: str
     meshes: list[MeshData] = field(default_factory=list)
@@ -132,6 +135,7 @@ class SceneGeometry:
     heading: float = 0.0
     goal: tuple[float, float, float] = (1.5, 0.0, 0.0)
     description: str = ""
+    route: np.ndarray | None = None
 
 
 def grid(name: str, size_x: float, size_y: float, cells_x: int, cells_y: int,
@@ -368,14 +372,26 @@ def torus_knot_points(p: int = 2, q: int = 3, radius: float = 0.3, samples: int 
 
 
 def torus_knot_scene() -> SceneGeometry:
-    """A (2, 3) torus knot tube 6 cm across, floating; the creature walks along it (paper Fig. 7)."""
+    """A (2, 3) torus knot tube 6 cm across, floating; the creature walks along its top a third of
+    the way round (paper Fig. 7), steered along the route."""
+    radius = 0.03
     path = torus_knot_points()
-    knot = tube("TorusKnot", path, 0.03, sides=16)
-    # start on top of the tube at the first sample, the goal a third of the way along
-    start = tuple(path[0] + np.array([0.0, 0.0, 0.03]))
-    goal = tuple(path[len(path) // 3] + np.array([0.0, 0.0, 0.03]))
-    return SceneGeometry("torus_knot", [knot], start=start, goal=goal,
-                         description="a (2, 3) torus knot tube, 6 cm thick")
+    knot = tube("TorusKnot", path, radius, sides=16)
+    # the top of each cross-section: the tube's radius along world up made square to the tube
+    ahead = np.roll(path, -1, axis=0) - np.roll(path, 1, axis=0)
+    tangent = ahead / np.linalg.norm(ahead, axis=1, keepdims=True)
+    up = np.array([0.0, 0.0, 1.0]) - tangent[:, 2:3] * tangent
+    up /= np.linalg.norm(up, axis=1, keepdims=True)
+    route = (path + radius * up)[: len(path) // 3 + 1]
+    # facing along the tube: the heading of its tangent about the normal at the start
+    normal = up[0]
+    x = np.array([1.0, 0.0, 0.0]) - normal[0] * normal
+    x /= np.linalg.norm(x)
+    heading = math.degrees(math.atan2(float(tangent[0] @ np.cross(normal, x)),
+                                      float(tangent[0] @ x)))
+    return SceneGeometry("torus_knot", [knot], start=tuple(route[0]), heading=heading,
+                         goal=tuple(route[-1]), route=route,
+                         description="along the top of a (2, 3) torus knot tube, 6 cm thick")
 
 
 def rubble_scene(seed: int = 11) -> SceneGeometry:
