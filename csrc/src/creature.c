@@ -382,7 +382,8 @@ static int leg_reaches(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
 }
 
 /* a foothold near landing: the first surface along the leg's reach toward it, below it, or
-   around an edge beyond it; 1 when one is found within reach of the coxa */
+   around an edge beyond it or beside it, else the surface nearest to it; 1 when one is found
+   within reach of the coxa */
 static int find_foothold(const sc_creature *c, const sc_creature_env *env, int leg,
                          sc_vec3 position, sc_quat rotation, sc_vec3 landing, sc_vec3 *point,
                          sc_vec3 *normal)
@@ -392,8 +393,8 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
     sc_vec3 coxa =
         v3_add(position, quat_rotate(rotation, v3_scale(c->model->legs[leg].coxa_body, c->scale)));
     double reach = c->model->legs[leg].reach * c->scale;
-    sc_vec3 from[6], dir[6];
-    double length[6];
+    sc_vec3 from[9], dir[9];
+    double length[9];
     int count = 0;
     sc_vec3 toward = v3_sub(landing, coxa);
     double distance = v3_len(toward);
@@ -411,12 +412,20 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
         dir[count] = v3_scale(toward, 1.0 / distance);
         length[count++] = 1.25 * distance;
     }
-    /* reaching around a convex edge: turn from below toward behind */
-    for (int k = 1; k <= 3; k++) {
-        double angle = k * SC_PI / 4;
-        from[count] = v3_madd(landing, up, 0.25 * reach);
-        dir[count] = v3_add(v3_scale(up, -cos(angle)), v3_scale(forward, -sin(angle)));
-        length[count++] = reach;
+    /* reaching around a convex edge: turn from below toward behind, then toward the body's
+       side of the landing (the flank of a beam or a pole the body stands on) */
+    sc_vec3 inward = v3_reject(v3_scale(toward, -1), up);
+    int sideways = v3_len(inward) > 0.25 * reach;
+    inward = v3_norm_or(inward, v3_scale(forward, -1));
+    sideways = sideways && fabs(v3_dot(inward, forward)) < 0.7;
+    for (int pass = 0; pass < 1 + sideways; pass++) {
+        sc_vec3 back = pass == 0 ? v3_scale(forward, -1) : inward;
+        for (int k = 1; k <= 3; k++) {
+            double angle = k * SC_PI / 4;
+            from[count] = v3_madd(landing, up, 0.25 * reach);
+            dir[count] = v3_add(v3_scale(up, -cos(angle)), v3_scale(back, sin(angle)));
+            length[count++] = reach;
+        }
     }
     for (int k = 0; k < count; k++) {
         double t;
@@ -451,6 +460,15 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
                 break;
             }
         }
+        return 1;
+    }
+    /* no ray met a surface the leg can stand on: the surface nearest the landing point */
+    sc_vec3 hit, n;
+    if (sc_query_nearest(env->query, landing, 0.5 * reach, &hit, &n) &&
+        v3_dot(n, v3_sub(coxa, hit)) > 0 && v3_dist(hit, coxa) <= 0.95 * reach &&
+        leg_reaches(c, leg, position, rotation, hit, n)) {
+        *point = hit;
+        *normal = n;
         return 1;
     }
     return 0;
@@ -1325,11 +1343,12 @@ static double largest_turn(const sc_creature *c, int i, const double *angles)
 }
 
 /* the pose of leg moved from its last frame's angles straight in joint space toward angles, as far
-   as MAX_JOINT_STEP allows and its segments stay out of surfaces (or, where no such pose is, as far
-   as MAX_JOINT_STEP allows); 1 with the pose and its end effector when angles turn some joint
-   faster than that */
+   as MAX_JOINT_STEP allows, its segments stay out of surfaces and its foot stays above the floor
+   plane through floor_point (or, where no such pose is, as far as MAX_JOINT_STEP allows); 1 with
+   the pose and its end effector when angles turn some joint faster than that */
 static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
                         const sc_vec3 *parent_pos, const sc_quat *parent_rot, const double *angles,
+                        const sc_vec3 *floor_point, const sc_vec3 *floor_normal,
                         double *limited, sc_vec3 *end)
 {
     const sc_model_leg *leg = &c->model->legs[i];
@@ -1347,11 +1366,12 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
         sc_vec3 points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
         int count =
             sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, limited, points);
-        /* a planted foot the turn cannot hold is not pushed into the surface it stands on */
+        /* the turn never pushes the foot into the surface under the leg: for a planted foot
+           the one it stands on, else the floor its IK kept the joints above */
         const sc_leg_sim *sim = &c->legs[i];
         double sunk = sim->state == SC_LEG_STANCE
                           ? -v3_dot(v3_sub(points[count - 1], sim->contact), sim->normal)
-                          : 0;
+                          : -v3_dot(v3_sub(points[count - 1], *floor_point), *floor_normal);
         if (sunk <= SHALLOW_SHARE * c->foot_radius &&
             !segments_enter_surface(c, env, points, count, &hit, &hit_normal)) {
             *end = points[count - 1];
@@ -1395,6 +1415,11 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     /* the knees stay above the surface the foot stands on, or is landing on (a swing's node
        resting on the foothold it struck), or else last stood on */
     int landing = sim->state == SC_LEG_SWING && sim->touched;
+    /* ... and a search's node resting on a surface past the plane of the one it left (the tread
+       above the riser it climbed): kept in front of the riser, the leg could not get there */
+    if (sim->state == SC_LEG_SEARCH && sim->touched &&
+        v3_dot(v3_sub(target, sim->contact), sim->normal) < -c->foot_radius)
+        landing = 1;
     sc_ik_def def = sc_default_ik_def();
     def.use_floor = 1;
     def.floor_point = landing ? sim->touch_point : sim->contact;
@@ -1481,7 +1506,8 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     int may_release = (anchored_count(c) - letting_go - 1) * 2 >= c->model->leg_count;
     int planted = c->legs[i].state == SC_LEG_STANCE;
     if ((!planted || (may_release && !c->legs[i].just_planted)) &&
-        rate_limited(c, env, i, &parent_pos, &parent_rot, angles, limited, &limited_end)) {
+        rate_limited(c, env, i, &parent_pos, &parent_rot, angles, &def.floor_point,
+                     &def.floor_normal, limited, &limited_end)) {
         memcpy(angles, limited, sizeof(double) * (size_t)leg->info.joint_count);
         result.end = limited_end;
         result.error = v3_dist(limited_end, target);

@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xec1bce741a40aa57ULL},
-    {"Clang-Debug", 0xec1bce741a40aa57ULL},
+    {"GNU-Release", 0xe5ef78eec947948eULL},
+    {"Clang-Debug", 0xe5ef78eec947948eULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
