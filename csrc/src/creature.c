@@ -1348,8 +1348,8 @@ static double largest_turn(const sc_creature *c, int i, const double *angles)
    the pose and its end effector when angles turn some joint faster than that */
 static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
                         const sc_vec3 *parent_pos, const sc_quat *parent_rot, const double *angles,
-                        const sc_vec3 *floor_point, const sc_vec3 *floor_normal,
-                        double *limited, sc_vec3 *end)
+                        const sc_vec3 *floor_point, const sc_vec3 *floor_normal, double *limited,
+                        sc_vec3 *end)
 {
     const sc_model_leg *leg = &c->model->legs[i];
     const double *before = c->legs[i].previous_angles;
