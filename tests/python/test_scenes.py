@@ -76,6 +76,30 @@ def test_start_and_goal_lie_on_a_surface(name):
     assert nearest_distance(geometry.goal, geometry.meshes) < 0.01, f"{name}: goal"
 
 
+def test_the_knot_is_walked_on_its_outside_along_its_top():
+    # the route lies on the tube's top, never inside it: 0.03 m straight up from the centre line
+    # was 3 mm inside where the tube climbs
+    geometry = scenes.scene("torus_knot")
+    route = geometry.route
+    assert np.allclose(route[0], geometry.start) and np.allclose(route[-1], geometry.goal)
+    centre = scenes.torus_knot_points()
+    dense = np.concatenate([np.linspace(a, b, 8, endpoint=False)
+                            for a, b in zip(centre, np.roll(centre, -1, axis=0))])
+    # the 16-sided tube's faces lie between r cos(pi / 16) and r from the centre line
+    for point in route:
+        from_axis = np.min(np.linalg.norm(dense - point, axis=1))
+        assert 0.03 * np.cos(np.pi / 16) - 1e-4 <= from_axis <= 0.03 + 1e-4, point
+    # the start faces along the tube: its heading about the start's normal, from world +X
+    tangent = centre[1] - centre[-1]
+    tangent /= np.linalg.norm(tangent)
+    normal = (np.asarray(geometry.start) - centre[0]) / 0.03
+    x = np.array([1.0, 0.0, 0.0]) - normal[0] * normal
+    x /= np.linalg.norm(x)
+    angle = np.radians(geometry.heading)
+    facing = np.cos(angle) * x + np.sin(angle) * np.cross(normal, x)
+    assert facing @ tangent > 0.999
+
+
 def signed_volume(mesh):
     """Volume enclosed by a closed mesh: positive when its faces point outward."""
     a, b, c = (mesh.positions[mesh.triangles[:, k]] for k in range(3))
