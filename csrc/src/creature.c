@@ -381,6 +381,16 @@ static int leg_reaches(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
     return result.error <= UNREACHABLE_SHARE * c->model->legs[leg].info.length * c->scale;
 }
 
+/* whether leg can stand on point, a surface with normal there: it faces the coxa (never the far
+   side of a thin wall), lies within reach, and the leg's IK gets there */
+static int foothold_holds(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation,
+                          sc_vec3 coxa, sc_vec3 point, sc_vec3 normal)
+{
+    return v3_dot(normal, v3_sub(coxa, point)) > 0 &&
+           v3_dist(point, coxa) <= 0.95 * c->model->legs[leg].reach * c->scale &&
+           leg_reaches(c, leg, position, rotation, point, normal);
+}
+
 /* a foothold near landing: the first surface along the leg's reach toward it, below it, or
    around an edge beyond it or beside it, else the surface nearest to it; 1 when one is found
    within reach of the coxa */
@@ -415,9 +425,9 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
     /* reaching around a convex edge: turn from below toward behind, then toward the body's
        side of the landing (the flank of a beam or a pole the body stands on) */
     sc_vec3 inward = v3_reject(v3_scale(toward, -1), up);
-    int sideways = v3_len(inward) > 0.25 * reach;
+    double aside = v3_len(inward);
     inward = v3_norm_or(inward, v3_scale(forward, -1));
-    sideways = sideways && fabs(v3_dot(inward, forward)) < 0.7;
+    int sideways = aside > 0.25 * reach && fabs(v3_dot(inward, forward)) < 0.7;
     for (int pass = 0; pass < 1 + sideways; pass++) {
         sc_vec3 back = pass == 0 ? v3_scale(forward, -1) : inward;
         for (int k = 1; k <= 3; k++) {
@@ -433,10 +443,7 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
         if (!sc_query_raycast(env->query, from[k], dir[k], length[k], &t, &n))
             continue;
         sc_vec3 hit = v3_madd(from[k], dir[k], t);
-        /* only surfaces that face the leg: never the far side of a thin wall */
-        if (v3_dot(n, v3_sub(coxa, hit)) <= 0)
-            continue;
-        if (v3_dist(hit, coxa) > 0.95 * reach || !leg_reaches(c, leg, position, rotation, hit, n))
+        if (!foothold_holds(c, leg, position, rotation, coxa, hit, n))
             continue;
         *point = hit;
         *normal = n;
@@ -453,8 +460,7 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
             if (!sc_query_raycast(env->query, probe, v3_scale(n, -1), 0.5 * reach, &s, &m))
                 continue;
             sc_vec3 high = v3_madd(probe, n, -s);
-            if (v3_dot(m, v3_sub(coxa, high)) > 0 && v3_dist(high, coxa) <= 0.95 * reach &&
-                leg_reaches(c, leg, position, rotation, high, m)) {
+            if (foothold_holds(c, leg, position, rotation, coxa, high, m)) {
                 *point = high;
                 *normal = m;
                 break;
@@ -465,8 +471,7 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
     /* no ray met a surface the leg can stand on: the surface nearest the landing point */
     sc_vec3 hit, n;
     if (sc_query_nearest(env->query, landing, 0.5 * reach, &hit, &n) &&
-        v3_dot(n, v3_sub(coxa, hit)) > 0 && v3_dist(hit, coxa) <= 0.95 * reach &&
-        leg_reaches(c, leg, position, rotation, hit, n)) {
+        foothold_holds(c, leg, position, rotation, coxa, hit, n)) {
         *point = hit;
         *normal = n;
         return 1;
@@ -1366,12 +1371,9 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
         sc_vec3 points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
         int count =
             sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, limited, points);
-        /* the turn never pushes the foot into the surface under the leg: for a planted foot
-           the one it stands on, else the floor its IK kept the joints above */
-        const sc_leg_sim *sim = &c->legs[i];
-        double sunk = sim->state == SC_LEG_STANCE
-                          ? -v3_dot(v3_sub(points[count - 1], sim->contact), sim->normal)
-                          : -v3_dot(v3_sub(points[count - 1], *floor_point), *floor_normal);
+        /* the turn never pushes the foot into the floor its IK kept the joints above (for a
+           planted foot, the surface it stands on) */
+        double sunk = -v3_dot(v3_sub(points[count - 1], *floor_point), *floor_normal);
         if (sunk <= SHALLOW_SHARE * c->foot_radius &&
             !segments_enter_surface(c, env, points, count, &hit, &hit_normal)) {
             *end = points[count - 1];

@@ -291,16 +291,22 @@ def box(name: str, lo: tuple[float, float, float], hi: tuple[float, float, float
     return MeshData(name, corners, np.array(tris, dtype=np.int32))
 
 
+def path_tangents(path: np.ndarray, closed: bool = True) -> np.ndarray:
+    """Unit tangents (N, 3) of a polyline path (N, 3), by central differences (one-sided at the
+    ends of an open path)."""
+    ahead = np.roll(path, -1, axis=0) - np.roll(path, 1, axis=0)
+    if not closed:
+        ahead[0] = path[1] - path[0]
+        ahead[-1] = path[-1] - path[-2]
+    return ahead / np.linalg.norm(ahead, axis=1, keepdims=True)
+
+
 def tube(name: str, path: np.ndarray, radius: float, sides: int = 12,
          closed: bool = True) -> MeshData:
     """A tube of radius around a polyline path (N, 3), its faces pointing outward; a closed path
     joins its ends, an open one is capped."""
     n = len(path)
-    ahead = np.roll(path, -1, axis=0) - np.roll(path, 1, axis=0)
-    if not closed:
-        ahead[0] = path[1] - path[0]
-        ahead[-1] = path[-1] - path[-2]
-    tangent = ahead / np.linalg.norm(ahead, axis=1, keepdims=True)
+    tangent = path_tangents(path, closed)
     # a frame carried along the path (parallel transport), so the tube does not twist
     normal = np.cross(tangent[0], [0.0, 0.0, 1.0] if abs(tangent[0][2]) < 0.9 else [1.0, 0.0, 0.0])
     normals = np.empty_like(path)
@@ -378,8 +384,7 @@ def torus_knot_scene() -> SceneGeometry:
     path = torus_knot_points()
     knot = tube("TorusKnot", path, radius, sides=16)
     # the top of each cross-section: the tube's radius along world up made square to the tube
-    ahead = np.roll(path, -1, axis=0) - np.roll(path, 1, axis=0)
-    tangent = ahead / np.linalg.norm(ahead, axis=1, keepdims=True)
+    tangent = path_tangents(path)
     up = np.array([0.0, 0.0, 1.0]) - tangent[:, 2:3] * tangent
     up /= np.linalg.norm(up, axis=1, keepdims=True)
     route = (path + radius * up)[: len(path) // 3 + 1]
