@@ -18,9 +18,9 @@
 /* a swing lasts at least this share of its path before it may anchor */
 #define MIN_SWING_PHASE 0.3
 /* the body's whiskers feel surfaces this far, as a share of initElev */
-#define WHISKER_SHARE 1.5
+#define WHISKER_SHARE 3.5
 /* ... and look for them once a frame this far */
-#define WHISKER_REACH_SHARE 2.5
+#define WHISKER_REACH_SHARE 4.0
 /* ... and the hull collides with what they feel closer than this share of initElev */
 #define HULL_GATE_SHARE 0.85
 /* ... and resist extension past this share of their reach */
@@ -42,6 +42,13 @@
 #define LEG_MASS_SHARE 0.05
 /* a leg segment ending less than this share of a foot radius past a surface does not cut it */
 #define SHALLOW_SHARE 0.25
+/* a foot in the air this close to a surface, in foot radii, touches it */
+#define TOUCH_SHARE 0.35
+/* a foot in the air keeps this far off surfaces, in foot radii, unless within CLEAR_NEAR of its
+   target; one up to DEEP_SHARE behind a face is brought back out */
+#define CLEAR_SHARE 1.0
+#define CLEAR_NEAR 2.0
+#define DEEP_SHARE 8.0
 /* early in its swing (before this phase) a target node kept off the surface its foot left (one
    whose normal is within LEAVING_COS of it) by this share of the leg's length */
 #define LEAVING_PHASE 0.25
@@ -1091,6 +1098,31 @@ static int swing_long_enough(const sc_leg_sim *sim, const sc_creature_env *env)
     return sim->phase >= MIN_SWING_PHASE && sim->elapsed >= 2.0 * env->frame_dt - 1e-12;
 }
 
+/* whether the foot of leg, searching or landing, where the last pose put it, touches a surface
+   it can hold (within TOUCH_SHARE of a foot radius): then it anchors there, rather than be dragged
+   along it while its node is elsewhere; the surface point goes to *point and its normal to
+   *normal. Each pose is checked once */
+static int foot_touches(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 position,
+                        sc_quat rotation, sc_vec3 coxa, sc_vec3 *point, sc_vec3 *normal)
+{
+    sc_leg_sim *sim = &c->legs[leg];
+    if (!sim->reached_fresh)
+        return 0;
+    sim->reached_fresh = 0;
+    /* a search, or a swing whose node already rests on its foothold */
+    int landing =
+        sim->state == SC_LEG_SEARCH || (sim->state == SC_LEG_SWING && sim->touched &&
+                                        sim->slipping <= 0 && swing_long_enough(sim, env));
+    if (!landing)
+        return 0;
+    if (!sc_query_nearest(env->query, sim->reached, TOUCH_SHARE * c->foot_radius, point, normal))
+        return 0;
+    int prop, material;
+    surface_at(env, *point, 2 * c->foot_radius, &prop, &material);
+    return !too_steep(env, material, *normal) && may_anchor(c, env, *normal) &&
+           foothold_holds(c, leg, position, rotation, coxa, *point, *normal);
+}
+
 void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt)
 {
     const sc_model *m = c->model;
@@ -1120,7 +1152,11 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
         }
         sc_vec3 now = sc_physics_position(env->physics, sim->body);
         sc_vec3 point, normal;
-        if (sim->state == SC_LEG_SWING && sim->slipping > 0) {
+        if (foot_touches(c, env, i, position, rotation, coxa, &point, &normal)) {
+            /* anchoring on contact of the foot itself (foot_touches) */
+            anchor(c, env, i, point, normal);
+            orient = 1;
+        } else if (sim->state == SC_LEG_SWING && sim->slipping > 0) {
             /* sliding off: when the slide is over, the stride retracts and tries again */
             sim->slipping -= dt;
             if (sim->slipping <= 0)
@@ -1349,7 +1385,7 @@ static double largest_turn(const sc_creature *c, int i, const double *angles)
 
 /* the pose of leg moved from its last frame's angles straight in joint space toward angles, as far
    as MAX_JOINT_STEP allows, its segments stay out of surfaces and its foot stays above the floor
-   plane through floor_point (or, where no such pose is, as far as MAX_JOINT_STEP allows); 1 with
+   plane through floor_point (or, where no such pose is, the one whose foot sinks least); 1 with
    the pose and its end effector when angles turn some joint faster than that */
 static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
                         const sc_vec3 *parent_pos, const sc_quat *parent_rot, const double *angles,
@@ -1365,9 +1401,11 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
        staying put */
     int n = leg->info.joint_count;
     double full = MAX_JOINT_STEP / largest;
+    double least_sunk = HUGE_VAL, fallback = full;
     for (double share = full; share >= 0; share = share > 0.1 ? 0.5 * share : -1) {
+        double taken = share > 0.1 ? share : 0;
         for (int j = 0; j < n; j++)
-            limited[j] = before[j] + (share > 0.1 ? share : 0) * (angles[j] - before[j]);
+            limited[j] = before[j] + taken * (angles[j] - before[j]);
         sc_vec3 points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
         int count =
             sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, limited, points);
@@ -1379,12 +1417,76 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
             *end = points[count - 1];
             return 1;
         }
+        if (sunk < least_sunk - 1e-9) {
+            least_sunk = sunk;
+            fallback = taken;
+        }
     }
-    /* no such pose is clear of the surfaces: the full turn allowed, rather than a snap */
+    /* no such pose is clear of the surfaces: the one whose foot sinks least, rather than a snap */
     for (int j = 0; j < n; j++)
-        limited[j] = before[j] + full * (angles[j] - before[j]);
+        limited[j] = before[j] + fallback * (angles[j] - before[j]);
     *end = sc_ik_leg_end(c->model, i, parent_pos, parent_rot, c->scale, limited);
     return 1;
+}
+
+/* a foot in the air keeps CLEAR_SHARE of a foot radius off the surfaces it passes, so that it
+   is never dragged along them, except near the target it is landing on; a foot behind a face
+   (inside a solid) goes back out through it. The leg's angles and result change only where a
+   pose no faster than MAX_JOINT_STEP leaves the foot farther out, with no segment in a surface */
+static void keep_clear(const sc_creature *c, const sc_creature_env *env, int i,
+                       const sc_vec3 *parent_pos, const sc_quat *parent_rot, sc_vec3 target,
+                       double *angles, sc_ik_result *result)
+{
+    const sc_leg_sim *sim = &c->legs[i];
+    sc_vec3 near, near_normal;
+    sc_query_hit side;
+    double clear = CLEAR_SHARE * c->foot_radius, deep = DEEP_SHARE * c->foot_radius;
+    if (!sc_query_nearest_hit(env->query, result->end, deep, &near, &near_normal, &side))
+        return;
+    double gap = side.behind ? 0 : v3_dist(result->end, near);
+    double depth = side.behind ? v3_dist(result->end, near) : 0;
+    /* a swing lifting off keeps clear from the start; later, and a search, only away from the
+       target */
+    int lifting = sim->state == SC_LEG_SWING && !sim->touched && sim->phase < MIN_SWING_PHASE;
+    int grazing = !side.behind && gap < clear &&
+                  (lifting || v3_dist(result->end, target) > CLEAR_NEAR * c->foot_radius);
+    if (!side.behind && !grazing)
+        return;
+    /* the point off the surface's front, with the joints kept above it */
+    sc_vec3 out = side.behind  ? v3_scale(near_normal, -1)
+                  : gap > 1e-9 ? v3_scale(v3_sub(result->end, near), 1.0 / gap)
+                               : near_normal;
+    sc_vec3 off = v3_madd(near, out, clear);
+    int n = c->model->legs[i].info.joint_count;
+    double retry[SC_MAX_LEG_JOINTS];
+    memcpy(retry, angles, sizeof retry);
+    sc_ik_def def = sc_default_ik_def();
+    def.restarts = 0;
+    def.use_floor = 1;
+    def.floor_point = near;
+    def.floor_normal = out;
+    sc_ik_result again;
+    sc_ik_solve_leg(c->model, i, parent_pos, parent_rot, c->scale, &off, &def, retry, &again);
+    double bounded[SC_MAX_LEG_JOINTS];
+    sc_vec3 bounded_end;
+    if (rate_limited(c, env, i, parent_pos, parent_rot, retry, &def.floor_point, &def.floor_normal,
+                     bounded, &bounded_end)) {
+        memcpy(retry, bounded, sizeof(double) * (size_t)n);
+        again.end = bounded_end;
+    }
+    /* taken where the foot ends farther out of the surfaces, with no segment in one */
+    sc_vec3 seen, seen_normal, points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
+    sc_query_hit seen_side;
+    int better =
+        !sc_query_nearest_hit(env->query, again.end, deep, &seen, &seen_normal, &seen_side) ||
+        (!seen_side.behind && v3_dist(seen, again.end) > gap) ||
+        (seen_side.behind && side.behind && v3_dist(seen, again.end) < depth);
+    int count = sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, retry, points);
+    if (better && !segments_enter_surface(c, env, points, count, &hit, &hit_normal)) {
+        memcpy(angles, retry, sizeof(double) * (size_t)n);
+        result->end = again.end;
+        result->error = v3_dist(again.end, target);
+    }
 }
 
 /* solves leg's IK for the body at position and rotation from a warm start, with letting_go planted
@@ -1514,6 +1616,9 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         result.end = limited_end;
         result.error = v3_dist(limited_end, target);
     }
+    /* a foot in the air keeps clear of the surfaces it passes */
+    if (!planted)
+        keep_clear(c, env, i, &parent_pos, &parent_rot, target, angles, &result);
     /* a planted leg held only through a surface, or only by turning faster than a leg may while
        it may not let go, holds the body back */
     int too_fast = planted && !may_release && !c->legs[i].just_planted &&
@@ -1523,6 +1628,7 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         result.error > UNREACHABLE_SHARE * leg->info.length * c->scale || cuts_through;
     c->legs[i].shortfall = v3_sub(target, result.end);
     c->legs[i].reached = result.end;
+    c->legs[i].reached_fresh = 1;
     return result.error;
 }
 

@@ -20,6 +20,7 @@ typedef struct sc_leg_sim {
     int holds_back;    /* planted, and held only through a surface or by too fast a turn */
     sc_vec3 shortfall; /* target minus the foot the last IK solve reached, world */
     sc_vec3 reached;   /* the foot the last IK solve reached, world */
+    int reached_fresh; /* reached has not yet been checked for touching a surface */
     sc_vec3 contact;   /* last contact point (foot on the surface) */
     sc_vec3 normal;    /* surface normal there */
     sc_vec3 previous;  /* target centre before the current substep */

@@ -316,7 +316,7 @@ int sc_query_raycast_hit(const sc_query *q, sc_vec3 origin, sc_vec3 dir, double 
         return 0;
     double best = max_t;
     sc_vec3 n = v3(0, 0, 1);
-    sc_query_hit hit = {-1, -1};
+    sc_query_hit hit = {-1, -1, 0};
     int found = cast(q, q->scene, origin, dir, &best, &n, &hit);
     if (q->prop_count > 0)
         found |= cast(q, q->props_scene, origin, dir, &best, &n, &hit);
@@ -372,7 +372,7 @@ int sc_query_raycast(const sc_query *q, sc_vec3 origin, sc_vec3 dir, double max_
 #define PACKET_HIT(q, rh, k, dir, t_out, n_out, found_out, hit_out)                                \
     do {                                                                                           \
         sc_vec3 n_ = v3((rh).hit.Ng_x[k], (rh).hit.Ng_y[k], (rh).hit.Ng_z[k]);                     \
-        sc_query_hit hit_ = {(int)(rh).hit.geomID[k], -1};                                         \
+        sc_query_hit hit_ = {(int)(rh).hit.geomID[k], -1, 0};                                      \
         if ((rh).hit.instID[0][k] != RTC_INVALID_GEOMETRY_ID) {                                    \
             n_ = quat_rotate((q)->props[(rh).hit.instID[0][k]].rotation, n_);                      \
             hit_.mesh = -1;                                                                        \
@@ -426,7 +426,7 @@ void sc_query_raycast_many(const sc_query *q, int count, const sc_vec3 *origins,
         out_t[k] = q->committed ? max_t[k] : 0;
         out_normal[k] = v3(0, 0, 1);
         if (out_hit)
-            out_hit[k] = (sc_query_hit){-1, -1};
+            out_hit[k] = (sc_query_hit){-1, -1, 0};
     }
     for (int first = 0; first < count; first += 8) {
         int chunk = count - first < 8 ? count - first : 8;
@@ -543,7 +543,8 @@ static bool nearest_callback(struct RTCPointQueryFunctionArguments *args)
     sc_vec3 n = v3_norm(v3_cross(v3_sub(b, a), v3_sub(c, a)));
     /* face the query point; a point on the surface itself keeps the winding's side */
     double on_surface = 1e-6 * (1.0 + v3_len(p));
-    if (d > on_surface && v3_dot(n, v3_sub(p, q)) < 0)
+    int behind = d > on_surface && v3_dot(n, v3_sub(p, q)) < 0;
+    if (behind)
         n = v3_scale(n, -1);
     if (prop) {
         q = v3_add(prop->position, quat_rotate(prop->rotation, q));
@@ -554,6 +555,7 @@ static bool nearest_callback(struct RTCPointQueryFunctionArguments *args)
         r->hit.prop = -1;
         r->hit.mesh = (int)args->geomID;
     }
+    r->hit.behind = behind;
     r->distance = d;
     r->point = q;
     r->normal = n;
@@ -581,7 +583,7 @@ int sc_query_nearest_hit(const sc_query *q, sc_vec3 p, double max_distance, sc_v
 {
     if (!q->committed || !(max_distance > 0))
         return 0;
-    nearest_result r = {q, p, max_distance, {0, 0, 0}, {0, 0, 1}, {-1, -1}, 0};
+    nearest_result r = {q, p, max_distance, {0, 0, 0}, {0, 0, 1}, {-1, -1, 0}, 0};
     nearest_in(q->scene, &r);
     if (q->prop_count > 0)
         nearest_in(q->props_scene, &r);

@@ -11,6 +11,7 @@ typedef struct sc_query sc_query;
 typedef struct sc_query_hit {
     int mesh;
     int prop;
+    int behind; /* nearest-point queries: the point lies behind the triangle's front (winding) */
 } sc_query_hit;
 
 /* creates an empty query scene with its own Embree device */
