@@ -112,10 +112,10 @@ demo_blender() {
     echo "== demo: a huntsman climbing the stairs, baked in Blender, contact sheet with Cycles"
     mkdir -p out
     blender -b --factory-startup --python-exit-code 1 -P addon/scuttle/cli.py -- \
-        bake --rig huntsman --scene stairs --frames 1-600 --fps 60 --seed 7 \
+        bake --rig huntsman --scene stairs --frames 1-900 --fps 60 --seed 7 \
         --out out/demo.blend --report out/demo.json
     blender -b out/demo.blend --factory-startup --python-exit-code 1 -P addon/scuttle/cli.py -- \
-        contact-sheet --frames 1,120,240,360,480,600 --size 320x180 --samples 16 --out out/demo.png
+        contact-sheet --frames 1,180,360,540,720,900 --size 320x180 --samples 16 --out out/demo.png
     echo "== demo: tarantula fur, fins only (left) and fins with shells (right), Cycles on the CPU"
     blender -b --factory-startup --python-exit-code 1 -P addon/scuttle/cli.py -- \
         fur --rig tarantula --preset tarantula --out out/fur.blend \

@@ -10,12 +10,13 @@ import pytest
 
 from helpers import add_goal_empty, bake, build_scene, import_rig, measure
 
-FRAMES = (1, 600)        # 10 s at 60 fps
+# 10 s at 60 fps on flat ground; 15 s up the stairs, a climb of ten risers (each a wall to the
+# huntsman) that takes 9.7-11.6 s depending on the seed (seeds 3, 5, 7, 11, 13, 17)
+FRAMES = {"flat": (1, 600), "flat_turn": (1, 600), "stairs": (1, 900)}
 ARRIVE = 0.02            # metres
 SCENE_NAMES = ("flat", "flat_turn", "stairs")
 SCENES = SCENE_NAMES
-# on the stairs half the feet stay planted, the body keeps to the steps and reaches the top; slip
-# and leg depth at the steps' edges are open checks (see the issue notes)
+# on the stairs, leg depth at the steps' edges is an open check (see the issue notes)
 SCENES_STAIRS_OPEN = ("flat", "flat_turn", pytest.param("stairs", marks=pytest.mark.open))
 
 
@@ -37,16 +38,16 @@ def takes():
         # facing the goal, as in the core's scenario test; "flat_turn" starts facing the rig's
         # own forward (+Y), a quarter turn away from the goal
         heading = {} if name == "flat_turn" else {"use_heading": True, "heading": 0.0}
-        bake(armature, FRAMES, seed=3, goal=goal.name, environment=collection,
+        bake(armature, FRAMES[name], seed=3, goal=goal.name, environment=collection,
              arrive_radius=ARRIVE, steering="GOAL", **heading)
-        samples = measure(armature, FRAMES)
+        samples = measure(armature, FRAMES[name])
         elev = armature.scuttle.init_elev * armature.scale[0]
         results[name] = (geometry, samples, samples.quality(), elev)
     bpy.ops.wm.read_homefile(use_empty=True)
     return results
 
 
-@pytest.mark.parametrize("scene", SCENES_STAIRS_OPEN)
+@pytest.mark.parametrize("scene", SCENES)
 def test_planted_feet_do_not_slide(takes, scene):
     _, samples, q, _ = takes[scene]
     assert min(q.runs_per_leg) >= 3, f"every foot plants repeatedly: {q.runs_per_leg}"

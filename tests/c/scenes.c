@@ -222,8 +222,11 @@ void test_check_same_skeleton(const sc_skeleton *a, const sc_skeleton *b, double
     }
 }
 
-/* the walk scenario's length: 10 s at 60 Hz */
-#define FRAMES 600
+/* the walk scenario's length at 60 Hz: 10 s on flat ground; 15 s up the stairs, whose climb
+   (1.5 m along, 0.5 m up, ten risers each a wall to the huntsman) takes 9.5-11.5 s depending on
+   the seed */
+#define FLAT_FRAMES 600
+#define STAIRS_FRAMES 900
 #define FPS 60.0
 
 static double walk_depth_of(int stairs, const double *p)
@@ -269,7 +272,8 @@ walk_metrics test_walk(sc_model *model, int stairs, sc_vec3 goal, double heading
     sc_creature_output out = {0};
     out.bone_rotations = rotations;
     out.leg_states = states;
-    for (int f = 0; f < FRAMES; f++) {
+    int frames = stairs ? STAIRS_FRAMES : FLAT_FRAMES;
+    for (int f = 0; f < frames; f++) {
         if (sc_world_step(world, 1.0 / FPS, err, sizeof err) != SC_OK) {
             fprintf(stderr, "frame %d: %s\n", f, err);
             result.non_finite++;

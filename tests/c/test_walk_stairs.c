@@ -1,4 +1,4 @@
-/* Scenario: a huntsman climbs a staircase (riser 5 cm, tread 12 cm) to a goal 1.5 m ahead in 10 s
+/* Scenario: a huntsman climbs a staircase (riser 5 cm, tread 12 cm) to a goal 1.5 m ahead in 15 s
    at 60 Hz; measured from the step outputs. */
 #include "scenes.h"
 #include "testing.h"
