@@ -1443,19 +1443,19 @@ static void keep_clear(const sc_creature *c, const sc_creature_env *env, int i,
     double clear = CLEAR_SHARE * c->foot_radius, deep = DEEP_SHARE * c->foot_radius;
     if (!sc_query_nearest_hit(env->query, result->end, deep, &near, &near_normal, &side))
         return;
-    double gap = side.behind ? 0 : v3_dist(result->end, near);
-    double depth = side.behind ? v3_dist(result->end, near) : 0;
+    /* how far the foot is out of the surface, or into it when behind its face */
+    double distance = v3_dist(result->end, near);
     /* a swing lifting off keeps clear from the start; later, and a search, only away from the
        target */
     int lifting = sim->state == SC_LEG_SWING && !sim->touched && sim->phase < MIN_SWING_PHASE;
-    int grazing = !side.behind && gap < clear &&
+    int grazing = !side.behind && distance < clear &&
                   (lifting || v3_dist(result->end, target) > CLEAR_NEAR * c->foot_radius);
     if (!side.behind && !grazing)
         return;
     /* the point off the surface's front, with the joints kept above it */
-    sc_vec3 out = side.behind  ? v3_scale(near_normal, -1)
-                  : gap > 1e-9 ? v3_scale(v3_sub(result->end, near), 1.0 / gap)
-                               : near_normal;
+    sc_vec3 out = side.behind       ? v3_scale(near_normal, -1)
+                  : distance > 1e-9 ? v3_scale(v3_sub(result->end, near), 1.0 / distance)
+                                    : near_normal;
     sc_vec3 off = v3_madd(near, out, clear);
     int n = c->model->legs[i].info.joint_count;
     double retry[SC_MAX_LEG_JOINTS];
@@ -1479,8 +1479,8 @@ static void keep_clear(const sc_creature *c, const sc_creature_env *env, int i,
     sc_query_hit seen_side;
     int better =
         !sc_query_nearest_hit(env->query, again.end, deep, &seen, &seen_normal, &seen_side) ||
-        (!seen_side.behind && v3_dist(seen, again.end) > gap) ||
-        (seen_side.behind && side.behind && v3_dist(seen, again.end) < depth);
+        (!seen_side.behind && v3_dist(seen, again.end) > (side.behind ? 0 : distance)) ||
+        (seen_side.behind && side.behind && v3_dist(seen, again.end) < distance);
     int count = sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, retry, points);
     if (better && !segments_enter_surface(c, env, points, count, &hit, &hit_normal)) {
         memcpy(angles, retry, sizeof(double) * (size_t)n);
