@@ -67,8 +67,10 @@ sc_status sc_query_create(sc_query **out, char *err, size_t err_len)
     sc_query *q = calloc(1, sizeof *q);
     if (!q)
         return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory creating the query scene");
-    /* one thread keeps builds deterministic and leaves the host's cores alone */
-    q->device = rtcNewDevice("threads=1");
+    /* one thread keeps builds deterministic and leaves the host's cores alone; Embree's kernels
+       round differently per instruction set, so a take baked on an AVX-512 machine would differ
+       from the same take on an AVX2 one: AVX2 at most gives the same bits on both */
+    q->device = rtcNewDevice("threads=1,max_isa=avx2");
     if (!q->device) {
         free(q);
         return sc_fail(SC_ERR_ENGINE, err, err_len, "Embree: cannot create a device");

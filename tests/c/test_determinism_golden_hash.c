@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x712b7924d11fc0a7ULL},
-    {"Clang-Debug", 0x712b7924d11fc0a7ULL},
+    {"GNU-Release", 0x932dd167ef2125d0ULL},
+    {"Clang-Debug", 0x932dd167ef2125d0ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
