@@ -49,6 +49,10 @@
 #define CLEAR_SHARE 1.0
 #define CLEAR_NEAR 2.0
 #define DEEP_SHARE 8.0
+/* a swing's foot lands once it has been this far off every surface, in foot radii, or once the
+   swing has lasted LIFT_GRACE frames past its time */
+#define LIFT_SHARE 0.75
+#define LIFT_GRACE 2.0
 /* early in its swing (before this phase) a target node kept off the surface its foot left (one
    whose normal is within LEAVING_COS of it) by this share of the leg's length */
 #define LEAVING_PHASE 0.25
@@ -645,6 +649,7 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     }
     sim->elapsed = 0;
     sim->touched = 0;
+    sim->cleared = 0;
     sim->slipping = 0;
     sim->prop = -1;
     sim->state = SC_LEG_SWING;
@@ -1098,6 +1103,15 @@ static int swing_long_enough(const sc_leg_sim *sim, const sc_creature_env *env)
     return sim->phase >= MIN_SWING_PHASE && sim->elapsed >= 2.0 * env->frame_dt - 1e-12;
 }
 
+/* whether the swing of sim has lifted its foot clear of the surfaces, so that it may land: a foot
+   that never left the surface would be seen sliding along it to its new foothold (a search has
+   lifted, or has had its time) */
+static int lifted(const sc_leg_sim *sim, const sc_creature_env *env)
+{
+    return sim->cleared || sim->state == SC_LEG_SEARCH ||
+           sim->elapsed >= sim->duration + LIFT_GRACE * env->frame_dt - 1e-12;
+}
+
 /* whether the foot of leg, searching or landing, where the last pose put it, touches a surface
    it can hold (within TOUCH_SHARE of a foot radius): then it anchors there, rather than be dragged
    along it while its node is elsewhere; the surface point goes to *point and its normal to
@@ -1110,9 +1124,9 @@ static int foot_touches(sc_creature *c, const sc_creature_env *env, int leg, sc_
         return 0;
     sim->reached_fresh = 0;
     /* a search, or a swing whose node already rests on its foothold */
-    int landing =
-        sim->state == SC_LEG_SEARCH || (sim->state == SC_LEG_SWING && sim->touched &&
-                                        sim->slipping <= 0 && swing_long_enough(sim, env));
+    int landing = sim->state == SC_LEG_SEARCH ||
+                  (sim->state == SC_LEG_SWING && sim->touched && sim->slipping <= 0 &&
+                   swing_long_enough(sim, env) && lifted(sim, env));
     if (!landing)
         return 0;
     if (!sc_query_nearest(env->query, sim->reached, TOUCH_SHARE * c->foot_radius, point, normal))
@@ -1170,7 +1184,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                 /* touched: wait on the surface until the swing has lasted long enough and the
                    foot, turning its joints at a bounded rate, has caught up with the node */
                 sim->touch_wait += dt;
-                if (swing_long_enough(sim, env) &&
+                if (swing_long_enough(sim, env) && lifted(sim, env) &&
                     foot_can_plant(c, i, position, rotation, sim->touch_point, sim->touch_normal,
                                    !waited(sim, env, WAIT_FRAMES))) {
                     anchor(c, env, i, sim->touch_point, sim->touch_normal);
@@ -1206,7 +1220,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                     sim->state = SC_LEG_SEARCH;
                     sim->search_probe = 0;
                     sim->touched = 0;
-                } else if (swing_long_enough(sim, env) &&
+                } else if (swing_long_enough(sim, env) && lifted(sim, env) &&
                            foot_can_plant(c, i, position, rotation, point, normal, 1)) {
                     anchor(c, env, i, point, normal);
                     orient = 1;
@@ -1373,6 +1387,43 @@ static int segments_enter_surface(const sc_creature *c, const sc_creature_env *e
     return 0;
 }
 
+/* how far inside a solid a point of leg i may lie and still be found there: its length */
+static double inside_reach(const sc_creature *c, int i)
+{
+    return c->model->legs[i].info.length * c->scale;
+}
+
+/* how far foot lies past the floor plane through floor_point, or behind the face of the surface
+   nearest it, whichever is deeper (negative: how far it is above the plane) */
+static double foot_sunk(const sc_creature *c, const sc_creature_env *env, int i, sc_vec3 foot,
+                        const sc_vec3 *floor_point, const sc_vec3 *floor_normal)
+{
+    double sunk = -v3_dot(v3_sub(foot, *floor_point), *floor_normal);
+    sc_vec3 near, near_normal;
+    sc_query_hit side;
+    if (sc_query_nearest_hit(env->query, foot, inside_reach(c, i), &near, &near_normal, &side) &&
+        side.behind)
+        sunk = fmax(sunk, v3_dist(near, foot));
+    return sunk;
+}
+
+/* how deep the deepest joint past the coxa, or the foot, of leg at angles lies behind the face
+   of the surface nearest it (0 when all are in front) */
+static double pose_depth(const sc_creature *c, const sc_creature_env *env, int i,
+                         const sc_vec3 *parent_pos, const sc_quat *parent_rot, const double *angles)
+{
+    sc_vec3 points[SC_MAX_LEG_JOINTS + 1], near, near_normal;
+    sc_query_hit side;
+    int count = sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, angles, points);
+    double deepest = 0;
+    for (int k = 1; k < count; k++)
+        if (sc_query_nearest_hit(env->query, points[k], inside_reach(c, i), &near, &near_normal,
+                                 &side) &&
+            side.behind)
+            deepest = fmax(deepest, v3_dist(near, points[k]));
+    return deepest;
+}
+
 /* the largest turn of a joint of leg from its last frame's angles to angles, radians */
 static double largest_turn(const sc_creature *c, int i, const double *angles)
 {
@@ -1381,6 +1432,34 @@ static double largest_turn(const sc_creature *c, int i, const double *angles)
     for (int j = 0; j < c->model->legs[i].info.joint_count; j++)
         largest = fmax(largest, fabs(angles[j] - before[j]));
     return largest;
+}
+
+/* the pose of leg nearest goal that turns no joint more than MAX_JOINT_STEP from its last frame's
+   angles, with its joints above the floor plane, solved from start into angles and *end; returns
+   how far its foot sinks (foot_sunk), *clear telling whether it sinks no deeper than
+   SHALLOW_SHARE of a foot radius with no segment entering a surface */
+static double bounded_pose(const sc_creature *c, const sc_creature_env *env, int i,
+                           const sc_vec3 *parent_pos, const sc_quat *parent_rot, sc_vec3 goal,
+                           const sc_vec3 *floor_point, const sc_vec3 *floor_normal,
+                           const double *start, double *angles, sc_vec3 *end, int *clear)
+{
+    sc_ik_def def = sc_default_ik_def();
+    def.restarts = 0;
+    def.use_floor = 1;
+    def.floor_point = *floor_point;
+    def.floor_normal = *floor_normal;
+    def.turn_from = c->legs[i].previous_angles;
+    def.max_turn = MAX_JOINT_STEP;
+    memcpy(angles, start, sizeof(double) * (size_t)c->model->legs[i].info.joint_count);
+    sc_ik_result got;
+    sc_ik_solve_leg(c->model, i, parent_pos, parent_rot, c->scale, &goal, &def, angles, &got);
+    sc_vec3 points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
+    int count = sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, angles, points);
+    *end = points[count - 1];
+    double sunk = foot_sunk(c, env, i, *end, floor_point, floor_normal);
+    *clear = sunk <= SHALLOW_SHARE * c->foot_radius &&
+             !segments_enter_surface(c, env, points, count, &hit, &hit_normal);
+    return sunk;
 }
 
 /* the pose of leg moved from its last frame's angles straight in joint space toward angles, as far
@@ -1411,7 +1490,7 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
             sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, limited, points);
         /* the turn never pushes the foot into the floor its IK kept the joints above (for a
            planted foot, the surface it stands on) */
-        double sunk = -v3_dot(v3_sub(points[count - 1], *floor_point), *floor_normal);
+        double sunk = foot_sunk(c, env, i, points[count - 1], floor_point, floor_normal);
         if (sunk <= SHALLOW_SHARE * c->foot_radius &&
             !segments_enter_surface(c, env, points, count, &hit, &hit_normal)) {
             *end = points[count - 1];
@@ -1426,32 +1505,61 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
     for (int j = 0; j < n; j++)
         limited[j] = before[j] + fallback * (angles[j] - before[j]);
     *end = sc_ik_leg_end(c->model, i, parent_pos, parent_rot, c->scale, limited);
+    /* ... unless the IK, held within the turn, finds one clear or sinking less: the pose nearest
+       the full answer's foot, else the one nearest a point off the surface that foot is nearest */
+    sc_vec3 goals[2], near, near_normal;
+    sc_query_hit side;
+    int goal_count = 0;
+    goals[goal_count++] = sc_ik_leg_end(c->model, i, parent_pos, parent_rot, c->scale, angles);
+    if (sc_query_nearest_hit(env->query, *end, inside_reach(c, i), &near, &near_normal, &side)) {
+        sc_vec3 out = side.behind ? v3_scale(near_normal, -1) : v3_norm(v3_sub(*end, near));
+        goals[goal_count++] = v3_madd(near, out, CLEAR_SHARE * c->foot_radius);
+    }
+    double start[SC_MAX_LEG_JOINTS];
+    memcpy(start, limited, sizeof start);
+    for (int g = 0; g < goal_count; g++) {
+        double tried[SC_MAX_LEG_JOINTS];
+        sc_vec3 tried_end;
+        int clear;
+        double sunk = bounded_pose(c, env, i, parent_pos, parent_rot, goals[g], floor_point,
+                                   floor_normal, start, tried, &tried_end, &clear);
+        if (clear || sunk < least_sunk - 1e-9) {
+            least_sunk = sunk;
+            memcpy(limited, tried, sizeof(double) * (size_t)n);
+            *end = tried_end;
+        }
+        if (clear)
+            break;
+    }
     return 1;
 }
 
 /* a foot in the air keeps CLEAR_SHARE of a foot radius off the surfaces it passes, so that it
-   is never dragged along them, except near the target it is landing on; a foot behind a face
-   (inside a solid) goes back out through it. The leg's angles and result change only where a
-   pose no faster than MAX_JOINT_STEP leaves the foot farther out, with no segment in a surface */
-static void keep_clear(const sc_creature *c, const sc_creature_env *env, int i,
-                       const sc_vec3 *parent_pos, const sc_quat *parent_rot, sc_vec3 target,
-                       double *angles, sc_ik_result *result)
+   is never dragged along them, except near the target it is landing on once its swing has lifted
+   it clear; a foot behind a face (inside a solid) goes back out through it. The leg's angles and
+   result change only where a pose no faster than MAX_JOINT_STEP leaves the foot farther out, with
+   no segment in a surface; returns how far the foot ends off the surfaces (negative: behind a
+   face; HUGE_VAL: none within DEEP_SHARE foot radii) */
+static double keep_clear(const sc_creature *c, const sc_creature_env *env, int i,
+                         const sc_vec3 *parent_pos, const sc_quat *parent_rot, sc_vec3 target,
+                         double *angles, sc_ik_result *result)
 {
     const sc_leg_sim *sim = &c->legs[i];
     sc_vec3 near, near_normal;
     sc_query_hit side;
     double clear = CLEAR_SHARE * c->foot_radius, deep = DEEP_SHARE * c->foot_radius;
     if (!sc_query_nearest_hit(env->query, result->end, deep, &near, &near_normal, &side))
-        return;
+        return HUGE_VAL;
     /* how far the foot is out of the surface, or into it when behind its face */
     double distance = v3_dist(result->end, near);
-    /* a swing lifting off keeps clear from the start; later, and a search, only away from the
-       target */
+    /* a swing lifting off keeps clear from the start, and until it has been clear; later, and a
+       search, only away from the target */
     int lifting = sim->state == SC_LEG_SWING && !sim->touched && sim->phase < MIN_SWING_PHASE;
     int grazing = !side.behind && distance < clear &&
-                  (lifting || v3_dist(result->end, target) > CLEAR_NEAR * c->foot_radius);
+                  (lifting || (!sim->cleared && sim->state == SC_LEG_SWING) ||
+                   v3_dist(result->end, target) > CLEAR_NEAR * c->foot_radius);
     if (!side.behind && !grazing)
-        return;
+        return distance;
     /* the point off the surface's front, with the joints kept above it */
     sc_vec3 out = side.behind       ? v3_scale(near_normal, -1)
                   : distance > 1e-9 ? v3_scale(v3_sub(result->end, near), 1.0 / distance)
@@ -1477,15 +1585,54 @@ static void keep_clear(const sc_creature *c, const sc_creature_env *env, int i,
     /* taken where the foot ends farther out of the surfaces, with no segment in one */
     sc_vec3 seen, seen_normal, points[SC_MAX_LEG_JOINTS + 1], hit, hit_normal;
     sc_query_hit seen_side;
-    int better =
-        !sc_query_nearest_hit(env->query, again.end, deep, &seen, &seen_normal, &seen_side) ||
-        (!seen_side.behind && v3_dist(seen, again.end) > (side.behind ? 0 : distance)) ||
-        (seen_side.behind && side.behind && v3_dist(seen, again.end) < distance);
+    int seen_any =
+        sc_query_nearest_hit(env->query, again.end, deep, &seen, &seen_normal, &seen_side);
+    double seen_distance = !seen_any          ? HUGE_VAL
+                           : seen_side.behind ? -v3_dist(seen, again.end)
+                                              : v3_dist(seen, again.end);
+    int better = !seen_any ||
+                 (!seen_side.behind && v3_dist(seen, again.end) > (side.behind ? 0 : distance)) ||
+                 (seen_side.behind && side.behind && v3_dist(seen, again.end) < distance);
     int count = sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, retry, points);
     if (better && !segments_enter_surface(c, env, points, count, &hit, &hit_normal)) {
         memcpy(angles, retry, sizeof(double) * (size_t)n);
         result->end = again.end;
         result->error = v3_dist(again.end, target);
+        return seen_distance;
+    }
+    return side.behind ? -distance : distance;
+}
+
+/* a foot in the air still behind a surface's face (a target out of reach pulled it there, or the
+   body carried a leg at its limits in) takes, of its last frame's pose turned within the limit
+   toward the target and toward a point off that surface, the one whose leg lies least deep */
+static void bring_out(const sc_creature *c, const sc_creature_env *env, int i,
+                      const sc_vec3 *parent_pos, const sc_quat *parent_rot, sc_vec3 target,
+                      double *angles, sc_ik_result *result)
+{
+    sc_vec3 near, near_normal;
+    sc_query_hit side;
+    double shallow = SHALLOW_SHARE * c->foot_radius;
+    if (!sc_query_nearest_hit(env->query, result->end, inside_reach(c, i), &near, &near_normal,
+                              &side) ||
+        !side.behind || v3_dist(near, result->end) <= shallow)
+        return;
+    sc_vec3 out = v3_scale(near_normal, -1);
+    sc_vec3 goals[2] = {target, v3_madd(near, out, CLEAR_SHARE * c->foot_radius)};
+    double deepest = pose_depth(c, env, i, parent_pos, parent_rot, angles);
+    for (int g = 0; g < 2 && deepest > shallow; g++) {
+        double tried[SC_MAX_LEG_JOINTS];
+        sc_vec3 tried_end;
+        int clear;
+        bounded_pose(c, env, i, parent_pos, parent_rot, goals[g], &near, &out,
+                     c->legs[i].previous_angles, tried, &tried_end, &clear);
+        double depth = pose_depth(c, env, i, parent_pos, parent_rot, tried);
+        if (depth < deepest - 1e-9) {
+            deepest = depth;
+            memcpy(angles, tried, sizeof(double) * (size_t)c->model->legs[i].info.joint_count);
+            result->end = tried_end;
+            result->error = v3_dist(tried_end, target);
+        }
     }
 }
 
@@ -1616,9 +1763,13 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         result.end = limited_end;
         result.error = v3_dist(limited_end, target);
     }
-    /* a foot in the air keeps clear of the surfaces it passes */
+    /* a foot in the air keeps clear of the surfaces it passes, and is never left inside one */
+    c->legs[i].clearance = 0;
     if (!planted)
-        keep_clear(c, env, i, &parent_pos, &parent_rot, target, angles, &result);
+        c->legs[i].clearance =
+            keep_clear(c, env, i, &parent_pos, &parent_rot, target, angles, &result);
+    if (!planted)
+        bring_out(c, env, i, &parent_pos, &parent_rot, target, angles, &result);
     /* a planted leg held only through a surface, or only by turning faster than a leg may while
        it may not let go, holds the body back */
     int too_fast = planted && !may_release && !c->legs[i].just_planted &&
@@ -1707,6 +1858,9 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
                          m->attributes.init_duration * c->time_scale);
         }
         c->legs[i].just_planted = 0;
+        if (c->legs[i].state != SC_LEG_STANCE &&
+            c->legs[i].clearance >= LIFT_SHARE * c->foot_radius)
+            c->legs[i].cleared = 1;
         for (int j = 0; j < leg->info.joint_count; j++) {
             sc_quat q = quat_axis_angle(leg->joints[j].axis_bone, c->legs[i].angles[j]);
             double *out = c->bone_rotations + 4 * leg->joints[j].bone;

@@ -35,6 +35,10 @@ typedef struct sc_leg_sim {
     double duration, elapsed;
     double phase;      /* elapsed / duration now, or at the strike that anchored the leg */
     int touched;       /* struck early: resting on touch_point until the swing may end */
+    int cleared;       /* the foot has been LIFT_SHARE of a foot radius off every surface since
+                          the stride began */
+    double clearance;  /* how far the last pose put the foot off the surfaces (negative: behind
+                          a face; 0 while planted) */
     double touch_wait; /* seconds resting there so far */
     int just_planted;  /* anchored since the last pose was solved */
     sc_vec3 touch_point, touch_normal;

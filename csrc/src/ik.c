@@ -19,6 +19,8 @@ sc_ik_def sc_default_ik_def(void)
     def.use_floor = 0;
     def.floor_point = v3(0, 0, 0);
     def.floor_normal = v3(0, 0, 1);
+    def.turn_from = NULL;
+    def.max_turn = HUGE_VAL;
     return def;
 }
 
@@ -77,6 +79,8 @@ typedef struct ik_task {
     int use_floor;
     sc_vec3 floor_point, floor_normal;
     double tolerance, lambda;
+    /* each joint's range: its limits, narrowed to max_turn about turn_from */
+    double lower[SC_MAX_LEG_JOINTS], upper[SC_MAX_LEG_JOINTS];
 } ik_task;
 
 /* rotation of joint j relative to its parent for the half-angle's sine s and cosine c:
@@ -234,6 +238,19 @@ sc_status sc_ik_solve_leg(const sc_model *model, int leg_index, const sc_vec3 *p
     task.floor_point =
         v3_scale(quat_rotate(to_parent, v3_sub(def->floor_point, *parent_position)), 1.0 / scale);
     task.floor_normal = quat_rotate(to_parent, def->floor_normal);
+    for (int j = 0; j < n; j++) {
+        task.lower[j] = leg->joints[j].lower;
+        task.upper[j] = leg->joints[j].upper;
+        if (def->turn_from && isfinite(def->turn_from[j]) && def->max_turn >= 0) {
+            task.lower[j] = fmax(task.lower[j], def->turn_from[j] - def->max_turn);
+            task.upper[j] = fmin(task.upper[j], def->turn_from[j] + def->max_turn);
+            /* turn_from beyond a limit narrows the range to that limit */
+            if (task.lower[j] > task.upper[j])
+                task.lower[j] = task.upper[j] = def->turn_from[j] < leg->joints[j].lower
+                                                    ? leg->joints[j].lower
+                                                    : leg->joints[j].upper;
+        }
+    }
     task.tolerance = def->tolerance * leg->info.length;
     task.lambda = def->damping * leg->info.length;
     double tolerance = task.tolerance;
@@ -315,8 +332,7 @@ static sc_ik_result solve_from(const ik_task *task, sc_vec3 target, double *angl
     sc_vec3 joint_pos[SC_MAX_LEG_JOINTS], joint_axis[SC_MAX_LEG_JOINTS];
     sc_quat joint_frame[SC_MAX_LEG_JOINTS];
     for (int j = 0; j < n; j++)
-        angles[j] = clamp(isfinite(angles[j]) ? angles[j] : 0.0, leg->joints[j].lower,
-                          leg->joints[j].upper);
+        angles[j] = clamp(isfinite(angles[j]) ? angles[j] : 0.0, task->lower[j], task->upper[j]);
 
     sc_vec3 end = chain_pose(leg, angles, joint_pos, joint_frame);
     sc_vec3 error = v3_sub(target, end);
@@ -338,8 +354,8 @@ static sc_ik_result solve_from(const ik_task *task, sc_vec3 target, double *angl
             column[j] = v3_cross(joint_axis[j], v3_sub(end, joint_pos[j]));
             inv_weight[j] = joint->inv_stiffness;
             double push = v3_dot(column[j], error);
-            if ((angles[j] <= joint->lower + 1e-9 && push < 0) ||
-                (angles[j] >= joint->upper - 1e-9 && push > 0))
+            if ((angles[j] <= task->lower[j] + 1e-9 && push < 0) ||
+                (angles[j] >= task->upper[j] - 1e-9 && push > 0))
                 inv_weight[j] = 0;
         }
         /* (J W^-1 J^T + lambda^2 I) y = e, then delta = W^-1 J^T y */
@@ -398,8 +414,7 @@ static sc_ik_result solve_from(const ik_task *task, sc_vec3 target, double *angl
         sc_vec3 y2 = mul3(inv, jz);
         for (int j = 0; j < n; j++) {
             double step = inv_weight[j] * v3_dot(column[j], v3_sub(y, y2)) + z[j];
-            angles[j] = clamp(angles[j] + clamp(step, -0.5, 0.5), leg->joints[j].lower,
-                              leg->joints[j].upper);
+            angles[j] = clamp(angles[j] + clamp(step, -0.5, 0.5), task->lower[j], task->upper[j]);
         }
         end = chain_pose(leg, angles, joint_pos, joint_frame);
         error = v3_sub(target, end);
@@ -431,7 +446,6 @@ static sc_ik_result solve_from(const ik_task *task, sc_vec3 target, double *angl
     result.end = end;
     result.iterations = iteration;
     for (int j = 0; j < n; j++)
-        result.at_limit +=
-            angles[j] <= leg->joints[j].lower + 1e-9 || angles[j] >= leg->joints[j].upper - 1e-9;
+        result.at_limit += angles[j] <= task->lower[j] + 1e-9 || angles[j] >= task->upper[j] - 1e-9;
     return result;
 }
