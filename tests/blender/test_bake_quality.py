@@ -11,7 +11,7 @@ import pytest
 from helpers import add_goal_empty, bake, build_scene, import_rig, measure
 
 # 10 s at 60 fps on flat ground; 15 s up the stairs, a climb of ten risers (each a wall to the
-# huntsman) that takes 9.7-11.6 s depending on the seed (seeds 3, 5, 7, 11, 13, 17)
+# huntsman) that takes 9.6-10.4 s depending on the seed (twelve seeds, 3 to 41)
 FRAMES = {"flat": (1, 600), "flat_turn": (1, 600), "stairs": (1, 900)}
 ARRIVE = 0.02            # metres
 SCENE_NAMES = ("flat", "flat_turn", "stairs")
