@@ -120,6 +120,21 @@ def test_closed_solids_face_outward_and_the_room_inward():
     assert signed_volume(pole) == pytest.approx(np.pi * 0.015 ** 2 * 1.0, rel=0.05)
 
 
+def test_the_knot_tube_closes_without_a_twist():
+    # every face of the tube lies along the curve, the seam's too: rings joined with the frame's
+    # 174-degree turn over one round had seam faces across the tube, facing along it
+    knot = scenes.scene("torus_knot").meshes[0]
+    path = scenes.torus_knot_points()
+    tangents = scenes.path_tangents(path, True)
+    a, b, c = (knot.positions[knot.triangles[:, k]] for k in range(3))
+    normals = np.cross(b - a, c - a)
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    rings = knot.triangles[:, 0] // 16
+    along = np.abs(np.einsum("ij,ij->i", normals, tangents[rings]))
+    turn = np.degrees(np.arcsin(along.max()))
+    assert along.max() < 0.1, f"a face turns {turn:.0f} degrees along the tube"
+
+
 def test_unknown_scene_names_the_known_ones():
     with pytest.raises(ValueError, match="known: .*torus_knot"):
         scenes.scene("moon")

@@ -314,6 +314,16 @@ def tube(name: str, path: np.ndarray, radius: float, sides: int = 12,
         normal = normal - np.dot(normal, tangent[i]) * tangent[i]
         normal /= np.linalg.norm(normal)
         normals[i] = normal
+    if closed:
+        # transported once round, the frame comes back turned about the tangent (a knot's turns
+        # by 174 degrees): each ring takes its share of that turn back, so that the rings meet
+        # at the seam and no quad there cuts across the tube
+        back = normals[-1] - np.dot(normals[-1], tangent[0]) * tangent[0]
+        back /= np.linalg.norm(back)
+        turn = math.atan2(float(back @ np.cross(tangent[0], normals[0])), float(back @ normals[0]))
+        share = -turn * (np.arange(n) + 1.0) / n
+        side = np.cross(tangent, normals)
+        normals = np.cos(share)[:, None] * normals + np.sin(share)[:, None] * side
     binormals = np.cross(tangent, normals)
     angles = np.linspace(0.0, 2 * np.pi, sides, endpoint=False)
     ring = (np.cos(angles)[None, :, None] * normals[:, None, :]
