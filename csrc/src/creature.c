@@ -1464,8 +1464,10 @@ static double bounded_pose(const sc_creature *c, const sc_creature_env *env, int
 
 /* the pose of leg moved from its last frame's angles straight in joint space toward angles, as far
    as MAX_JOINT_STEP allows, its segments stay out of surfaces and its foot stays above the floor
-   plane through floor_point (or, where no such pose is, the one whose foot sinks least); 1 with
-   the pose and its end effector when angles turn some joint faster than that */
+   plane through floor_point and in front of the nearest surface (or, where no such pose is, the
+   IK's pose within that turn nearest the answer, or off the surface, else the one whose foot
+   sinks least); 1 with the pose and its end effector when angles turn some joint faster than
+   that */
 static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
                         const sc_vec3 *parent_pos, const sc_quat *parent_rot, const double *angles,
                         const sc_vec3 *floor_point, const sc_vec3 *floor_normal, double *limited,
