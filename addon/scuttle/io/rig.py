@@ -90,9 +90,12 @@ def make_hemisphere_continuous(q: np.ndarray, axis: int = 0) -> np.ndarray:
     """
     q = np.array(q, dtype=np.float64)
     moved = np.moveaxis(q, axis, 0)
-    for i in range(1, moved.shape[0]):
-        dot = np.sum(moved[i] * moved[i - 1], axis=-1)
-        moved[i][dot < 0] *= -1.0
+    if moved.shape[0] < 2:
+        return q
+    # each quaternion's sign relative to the one before, carried down the whole run at once
+    steps = np.where(np.sum(moved[1:] * moved[:-1], axis=-1) < 0, -1.0, 1.0)
+    signs = np.cumprod(np.concatenate([np.ones_like(steps[:1]), steps]), axis=0)
+    moved *= signs[..., None]
     return q
 
 
