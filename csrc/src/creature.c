@@ -1104,12 +1104,10 @@ static int swing_long_enough(const sc_leg_sim *sim, const sc_creature_env *env)
 }
 
 /* whether the swing of sim has lifted its foot clear of the surfaces, so that it may land: a foot
-   that never left the surface would be seen sliding along it to its new foothold (a search has
-   lifted, or has had its time) */
+   that never left the surface would be seen sliding along it to its new foothold */
 static int lifted(const sc_leg_sim *sim, const sc_creature_env *env)
 {
-    return sim->cleared || sim->state == SC_LEG_SEARCH ||
-           sim->elapsed >= sim->duration + LIFT_GRACE * env->frame_dt - 1e-12;
+    return sim->cleared || sim->elapsed >= sim->duration + LIFT_GRACE * env->frame_dt - 1e-12;
 }
 
 /* whether the foot of leg, searching or landing, where the last pose put it, touches a surface
@@ -1393,18 +1391,25 @@ static double inside_reach(const sc_creature *c, int i)
     return c->model->legs[i].info.length * c->scale;
 }
 
+/* how far point, of leg i, lies behind the face of the surface nearest it (0 in front of it) */
+static double depth_behind(const sc_creature *c, const sc_creature_env *env, int i, sc_vec3 point)
+{
+    sc_vec3 near, near_normal;
+    sc_query_hit side;
+    if (sc_query_nearest_hit(env->query, point, inside_reach(c, i), &near, &near_normal, &side) &&
+        side.behind)
+        return v3_dist(near, point);
+    return 0;
+}
+
 /* how far foot lies past the floor plane through floor_point, or behind the face of the surface
    nearest it, whichever is deeper (negative: how far it is above the plane) */
 static double foot_sunk(const sc_creature *c, const sc_creature_env *env, int i, sc_vec3 foot,
                         const sc_vec3 *floor_point, const sc_vec3 *floor_normal)
 {
     double sunk = -v3_dot(v3_sub(foot, *floor_point), *floor_normal);
-    sc_vec3 near, near_normal;
-    sc_query_hit side;
-    if (sc_query_nearest_hit(env->query, foot, inside_reach(c, i), &near, &near_normal, &side) &&
-        side.behind)
-        sunk = fmax(sunk, v3_dist(near, foot));
-    return sunk;
+    double behind = depth_behind(c, env, i, foot);
+    return behind > 0 ? fmax(sunk, behind) : sunk;
 }
 
 /* how deep the deepest joint past the coxa, or the foot, of leg at angles lies behind the face
@@ -1412,15 +1417,11 @@ static double foot_sunk(const sc_creature *c, const sc_creature_env *env, int i,
 static double pose_depth(const sc_creature *c, const sc_creature_env *env, int i,
                          const sc_vec3 *parent_pos, const sc_quat *parent_rot, const double *angles)
 {
-    sc_vec3 points[SC_MAX_LEG_JOINTS + 1], near, near_normal;
-    sc_query_hit side;
+    sc_vec3 points[SC_MAX_LEG_JOINTS + 1];
     int count = sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, angles, points);
     double deepest = 0;
     for (int k = 1; k < count; k++)
-        if (sc_query_nearest_hit(env->query, points[k], inside_reach(c, i), &near, &near_normal,
-                                 &side) &&
-            side.behind)
-            deepest = fmax(deepest, v3_dist(near, points[k]));
+        deepest = fmax(deepest, depth_behind(c, env, i, points[k]));
     return deepest;
 }
 
@@ -1607,15 +1608,18 @@ static double keep_clear(const sc_creature *c, const sc_creature_env *env, int i
 
 /* a foot in the air still behind a surface's face (a target out of reach pulled it there, or the
    body carried a leg at its limits in) takes, of its last frame's pose turned within the limit
-   toward the target and toward a point off that surface, the one whose leg lies least deep */
+   toward the target and toward a point off that surface, the one whose leg lies least deep;
+   clearance is keep_clear's answer for the foot, so that a foot it found in front of the surface
+   nearest it (or no deeper than SHALLOW_SHARE of a foot radius) costs no further query */
 static void bring_out(const sc_creature *c, const sc_creature_env *env, int i,
                       const sc_vec3 *parent_pos, const sc_quat *parent_rot, sc_vec3 target,
-                      double *angles, sc_ik_result *result)
+                      double clearance, double *angles, sc_ik_result *result)
 {
     sc_vec3 near, near_normal;
     sc_query_hit side;
     double shallow = SHALLOW_SHARE * c->foot_radius;
-    if (!sc_query_nearest_hit(env->query, result->end, inside_reach(c, i), &near, &near_normal,
+    if ((clearance >= -shallow && clearance < HUGE_VAL) ||
+        !sc_query_nearest_hit(env->query, result->end, inside_reach(c, i), &near, &near_normal,
                               &side) ||
         !side.behind || v3_dist(near, result->end) <= shallow)
         return;
@@ -1767,11 +1771,11 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     }
     /* a foot in the air keeps clear of the surfaces it passes, and is never left inside one */
     c->legs[i].clearance = 0;
-    if (!planted)
-        c->legs[i].clearance =
-            keep_clear(c, env, i, &parent_pos, &parent_rot, target, angles, &result);
-    if (!planted)
-        bring_out(c, env, i, &parent_pos, &parent_rot, target, angles, &result);
+    if (!planted) {
+        double clearance = keep_clear(c, env, i, &parent_pos, &parent_rot, target, angles, &result);
+        c->legs[i].clearance = clearance;
+        bring_out(c, env, i, &parent_pos, &parent_rot, target, clearance, angles, &result);
+    }
     /* a planted leg held only through a surface, or only by turning faster than a leg may while
        it may not let go, holds the body back */
     int too_fast = planted && !may_release && !c->legs[i].just_planted &&
