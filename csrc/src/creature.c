@@ -42,8 +42,13 @@
 #define LEG_MASS_SHARE 0.05
 /* a leg segment ending less than this share of a foot radius past a surface does not cut it */
 #define SHALLOW_SHARE 0.25
-/* a foot in the air this close to a surface, in foot radii, touches it */
+/* a foot searching or landing this close to a surface, in foot radii, touches it; and this
+   close to one facing within TOUCH_COS the way of the surface its node rests on, or it last stood
+   on: a foot hovering over its foothold more than half a foot radius (1 % of the leg) up would be
+   seen sliding along it */
 #define TOUCH_SHARE 0.35
+#define NEAR_TOUCH_SHARE 0.8
+#define TOUCH_COS 0.87
 /* a foot in the air keeps this far off surfaces, in foot radii, unless within CLEAR_NEAR of its
    target; one up to DEEP_SHARE behind a face is brought back out */
 #define CLEAR_SHARE 1.0
@@ -1111,9 +1116,9 @@ static int lifted(const sc_leg_sim *sim, const sc_creature_env *env)
 }
 
 /* whether the foot of leg, searching or landing, where the last pose put it, touches a surface
-   it can hold (within TOUCH_SHARE of a foot radius): then it anchors there, rather than be dragged
-   along it while its node is elsewhere; the surface point goes to *point and its normal to
-   *normal. Each pose is checked once */
+   it can hold (within TOUCH_SHARE of a foot radius, or NEAR_TOUCH_SHARE): then it anchors there,
+   rather than be dragged along it while its node is elsewhere; the surface point goes to *point and
+   its normal to *normal. Each pose is checked once */
 static int foot_touches(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 position,
                         sc_quat rotation, sc_vec3 coxa, sc_vec3 *point, sc_vec3 *normal)
 {
@@ -1127,7 +1132,12 @@ static int foot_touches(sc_creature *c, const sc_creature_env *env, int leg, sc_
                    swing_long_enough(sim, env) && lifted(sim, env));
     if (!landing)
         return 0;
-    if (!sc_query_nearest(env->query, sim->reached, TOUCH_SHARE * c->foot_radius, point, normal))
+    if (!sc_query_nearest(env->query, sim->reached, NEAR_TOUCH_SHARE * c->foot_radius, point,
+                          normal))
+        return 0;
+    sc_vec3 foothold_normal = sim->touched ? sim->touch_normal : sim->normal;
+    if (v3_dist(*point, sim->reached) > TOUCH_SHARE * c->foot_radius &&
+        v3_dot(foothold_normal, *normal) < TOUCH_COS)
         return 0;
     int prop, material;
     surface_at(env, *point, 2 * c->foot_radius, &prop, &material);

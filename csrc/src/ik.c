@@ -7,6 +7,9 @@
 #include "scuttle/ik.h"
 #include "vecmath.h"
 
+/* a backtracking solve gives up after this many iterations in a row that gain under 1 % */
+#define BACKTRACK_STALLS 5
+
 sc_ik_def sc_default_ik_def(void)
 {
     sc_ik_def def;
@@ -343,6 +346,11 @@ static sc_ik_result solve_from(const ik_task *task, sc_vec3 target, double *angl
     sc_vec3 best_end = end, best_joints[SC_MAX_LEG_JOINTS];
     memcpy(best_angles, angles, sizeof(double) * (size_t)n);
     memcpy(best_joints, joint_pos, sizeof(sc_vec3) * (size_t)n);
+    /* a solve held within a turn limit backtracks: its steps, clamped at the narrowed ranges,
+       overshoot, and iterates taking turns between the target and the floor may never improve
+       on the start */
+    int backtrack = def->turn_from != NULL;
+    double trust = 1.0;
     int iteration = 0, stalled = 0, converged = distance <= tolerance && depth <= tolerance;
     for (; iteration < def->max_iterations && !converged; iteration++) {
         /* jacobian columns; a joint held at a limit and pushed further drops out */
@@ -414,7 +422,8 @@ static sc_ik_result solve_from(const ik_task *task, sc_vec3 target, double *angl
         sc_vec3 y2 = mul3(inv, jz);
         for (int j = 0; j < n; j++) {
             double step = inv_weight[j] * v3_dot(column[j], v3_sub(y, y2)) + z[j];
-            angles[j] = clamp(angles[j] + clamp(step, -0.5, 0.5), task->lower[j], task->upper[j]);
+            angles[j] =
+                clamp(angles[j] + clamp(trust * step, -0.5, 0.5), task->lower[j], task->upper[j]);
         }
         end = chain_pose(leg, angles, joint_pos, joint_frame);
         error = v3_sub(target, end);
@@ -424,6 +433,18 @@ static sc_ik_result solve_from(const ik_task *task, sc_vec3 target, double *angl
         /* stop once iterations no longer help: the target is out of reach or blocked */
         double residual = distance + depth;
         stalled = residual > 0.99 * best_residual ? stalled + 1 : 0;
+        /* a backtracking solve goes back to the best iterate after a worse one, with half the
+           step, and takes longer steps again after a better one */
+        if (backtrack && residual >= best_residual && !converged) {
+            memcpy(angles, best_angles, sizeof(double) * (size_t)n);
+            end = chain_pose(leg, angles, joint_pos, joint_frame);
+            error = v3_sub(target, end);
+            distance = v3_len(error);
+            depth = floor_depth(task, joint_pos, end, n);
+            trust *= 0.5;
+        } else if (backtrack) {
+            trust = fmin(1.0, 2.0 * trust);
+        }
         if (residual < best_residual) {
             best_residual = residual;
             best_distance = distance;
@@ -431,7 +452,7 @@ static sc_ik_result solve_from(const ik_task *task, sc_vec3 target, double *angl
             memcpy(best_angles, angles, sizeof(double) * (size_t)n);
             memcpy(best_joints, joint_pos, sizeof(sc_vec3) * (size_t)n);
         }
-        if (stalled >= 3)
+        if (stalled >= (backtrack ? BACKTRACK_STALLS : 3))
             break;
     }
     sc_ik_result result = {0};

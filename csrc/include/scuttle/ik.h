@@ -23,7 +23,8 @@ typedef struct sc_ik_def {
     sc_vec3 floor_point;     /* a point of the surface under the leg, world */
     sc_vec3 floor_normal;    /* its unit normal, pointing away from the surface */
     const double *turn_from; /* when set (joint_count angles), no joint ends farther than
-                                max_turn from these; default: NULL, the joint limits only */
+                                max_turn from these, and a step that does worse is taken back
+                                and halved; default: NULL, the joint limits only */
     double max_turn;         /* radians, with turn_from */
 } sc_ik_def;
 
