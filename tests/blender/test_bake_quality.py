@@ -11,13 +11,11 @@ import pytest
 from helpers import add_goal_empty, bake, build_scene, import_rig, measure
 
 # 10 s at 60 fps on flat ground; 15 s up the stairs, a climb of ten risers (each a wall to the
-# huntsman) that takes 9.6-10.4 s depending on the seed (twelve seeds, 3 to 41)
+# huntsman) that takes 9.8-10.5 s depending on the seed (twelve seeds, 3 to 41)
 FRAMES = {"flat": (1, 600), "flat_turn": (1, 600), "stairs": (1, 900)}
 ARRIVE = 0.02            # metres
 SCENE_NAMES = ("flat", "flat_turn", "stairs")
 SCENES = SCENE_NAMES
-# on the stairs, leg depth at the steps' edges is an open check (see the issue notes)
-SCENES_STAIRS_OPEN = ("flat", "flat_turn", pytest.param("stairs", marks=pytest.mark.open))
 
 
 @pytest.fixture(scope="module")
@@ -57,7 +55,7 @@ def test_planted_feet_do_not_slide(takes, scene):
         f"{q.max_slide_fraction * 100:.2f} % of its leg")
 
 
-@pytest.mark.parametrize("scene", SCENES_STAIRS_OPEN)
+@pytest.mark.parametrize("scene", SCENES)
 def test_no_leg_goes_below_the_surface(takes, scene):
     _, samples, q, _ = takes[scene]
     assert q.max_depth_fraction < 0.01, (
