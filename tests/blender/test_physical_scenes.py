@@ -124,6 +124,30 @@ def test_tarantula_crosses_the_pile_moving_light_props_only(empty):
     assert heavy[0] < 1e-3, heavy
 
 
+def test_a_take_baked_again_over_moved_props_is_the_same(empty):
+    # the first take keys the props it moved; the second starts from those keys at frame 1,
+    # which must give the props' start bit for bit, or the take drifts apart (mm in 100 frames)
+    geometry, collection = build_scene("pile")
+    armature = _rig("tarantula", geometry.start)
+    goal = ",".join(str(v) for v in geometry.goal)
+    props = [o for o in _pile_objects(geometry) if o.rigid_body.type == "ACTIVE"]
+    takes = []
+    for _ in range(2):
+        action = bake(armature, (1, 240), seed=1, environment=collection, steering="GOAL",
+                      goal=goal, arrive_radius=0.02)
+        moved = {o.name: keyframe_arrays(o.animation_data.action) for o in props}
+        takes.append((keyframe_arrays(action), moved))
+    (first, first_props), (second, second_props) = takes
+    assert any(abs(v[-1, 1] - v[0, 1]) > 1e-4 for keys in first_props.values()
+               for v in keys.values()), "the take moved no prop"
+    for k in first:
+        np.testing.assert_array_equal(first[k], second[k], err_msg=str(k))
+    for name in first_props:
+        for k in first_props[name]:
+            np.testing.assert_array_equal(first_props[name][k], second_props[name][k],
+                                          err_msg=f"{name} {k}")
+
+
 def _climb(pane):
     from scuttle.io import scenes
 

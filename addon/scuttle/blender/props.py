@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import bpy
 import bmesh
+import mathutils
 import numpy as np
 
 from ..io import materials as materials_mod
@@ -123,9 +124,30 @@ def read_prop(obj: bpy.types.Object, depsgraph) -> Prop:
         positions, triangles = _local_mesh(obj, depsgraph, hull=shape == "convex")
         if len(triangles) < (4 if shape == "convex" else 1):
             raise PropError(f"prop '{obj.name}': its mesh has too few faces for a {shape}")
-    loc, rot, _ = obj.matrix_world.decompose()
-    return Prop(obj, shape, size, positions, triangles, dynamic, mass, tuple(loc), tuple(rot),
+    loc, rot = _start_transform(obj)
+    return Prop(obj, shape, size, positions, triangles, dynamic, mass, loc, rot,
                 material_name(obj))
+
+
+def _start_transform(obj: bpy.types.Object) -> tuple[tuple, tuple]:
+    """World location and rotation (w, x, y, z) of an unparented prop as its own transform fields
+    hold them, so that a take's first keys, written from these, read back bit for bit and a take
+    baked again over an earlier one starts where it did; from its world matrix where constraints
+    or delta transforms also move it."""
+    plain = (not len(obj.constraints) and tuple(obj.delta_location) == (0.0, 0.0, 0.0)
+             and tuple(obj.delta_rotation_euler) == (0.0, 0.0, 0.0)
+             and tuple(obj.delta_rotation_quaternion) == (1.0, 0.0, 0.0, 0.0))
+    if not plain:
+        loc, rot, _ = obj.matrix_world.decompose()
+        return tuple(loc), tuple(rot)
+    if obj.rotation_mode == "QUATERNION":
+        rot = tuple(obj.rotation_quaternion)
+    elif obj.rotation_mode == "AXIS_ANGLE":
+        angle, *axis = obj.rotation_axis_angle
+        rot = tuple(mathutils.Quaternion(axis, angle))
+    else:
+        rot = tuple(obj.rotation_euler.to_quaternion())
+    return tuple(obj.location), rot
 
 
 def add_to_world(world, props: list[Prop], material_id) -> None:
@@ -156,11 +178,15 @@ def write_takes(props: list[Prop], take_name: str, number: int, armature_name: s
         action = bpy.data.actions.new(f"{take_name} · {obj.name}")
         action.id_root = "OBJECT"
         fcurves = compat.action_fcurves(action, obj)
+        # the first frame is the prop's start exactly as it was read, not the core's copy of it
+        location = np.array(positions[:, index], dtype=np.float64)
+        rotation = np.array(rotations[:, index], dtype=np.float64)
+        location[0], rotation[0] = prop.position, prop.rotation
         for axis in range(3):
             keyframes.write_fcurve(fcurves, "location", axis, "Object Transforms", frames,
-                                   positions[:, index, axis])
+                                   location[:, axis])
         from ..io import rig
-        quats = rig.make_hemisphere_continuous(rotations[:, index], axis=0)
+        quats = rig.make_hemisphere_continuous(rotation, axis=0)
         for c in range(4):
             keyframes.write_fcurve(fcurves, "rotation_quaternion", c, "Object Transforms",
                                    frames, quats[:, c])
