@@ -1108,11 +1108,13 @@ static int swing_long_enough(const sc_leg_sim *sim, const sc_creature_env *env)
     return sim->phase >= MIN_SWING_PHASE && sim->elapsed >= 2.0 * env->frame_dt - 1e-12;
 }
 
-/* whether the swing of sim has lifted its foot clear of the surfaces, so that it may land: a foot
-   that never left the surface would be seen sliding along it to its new foothold */
-static int lifted(const sc_leg_sim *sim, const sc_creature_env *env)
+/* whether the swing of sim may land: it has lasted long enough and lifted its foot clear of the
+   surfaces (a foot that never left the surface would be seen sliding along it to its new
+   foothold) */
+static int may_land(const sc_leg_sim *sim, const sc_creature_env *env)
 {
-    return sim->cleared || sim->elapsed >= sim->duration + LIFT_GRACE * env->frame_dt - 1e-12;
+    return swing_long_enough(sim, env) &&
+           (sim->cleared || sim->elapsed >= sim->duration + LIFT_GRACE * env->frame_dt - 1e-12);
 }
 
 /* whether the foot of leg, searching or landing, where the last pose put it, touches a surface
@@ -1127,9 +1129,8 @@ static int foot_touches(sc_creature *c, const sc_creature_env *env, int leg, sc_
         return 0;
     sim->reached_fresh = 0;
     /* a search, or a swing whose node already rests on its foothold */
-    int landing = sim->state == SC_LEG_SEARCH ||
-                  (sim->state == SC_LEG_SWING && sim->touched && sim->slipping <= 0 &&
-                   swing_long_enough(sim, env) && lifted(sim, env));
+    int landing = sim->state == SC_LEG_SEARCH || (sim->state == SC_LEG_SWING && sim->touched &&
+                                                  sim->slipping <= 0 && may_land(sim, env));
     if (!landing)
         return 0;
     if (!sc_query_nearest(env->query, sim->reached, NEAR_TOUCH_SHARE * c->foot_radius, point,
@@ -1192,7 +1193,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                 /* touched: wait on the surface until the swing has lasted long enough and the
                    foot, turning its joints at a bounded rate, has caught up with the node */
                 sim->touch_wait += dt;
-                if (swing_long_enough(sim, env) && lifted(sim, env) &&
+                if (may_land(sim, env) &&
                     foot_can_plant(c, i, position, rotation, sim->touch_point, sim->touch_normal,
                                    !waited(sim, env, WAIT_FRAMES))) {
                     anchor(c, env, i, sim->touch_point, sim->touch_normal);
@@ -1228,7 +1229,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                     sim->state = SC_LEG_SEARCH;
                     sim->search_probe = 0;
                     sim->touched = 0;
-                } else if (swing_long_enough(sim, env) && lifted(sim, env) &&
+                } else if (may_land(sim, env) &&
                            foot_can_plant(c, i, position, rotation, point, normal, 1)) {
                     anchor(c, env, i, point, normal);
                     orient = 1;
@@ -1395,6 +1396,14 @@ static int segments_enter_surface(const sc_creature *c, const sc_creature_env *e
     return 0;
 }
 
+/* the unit direction out of the surface whose point nearest point is near: against the face's
+   normal from behind it, else toward point (the normal where point lies on the face) */
+static sc_vec3 out_of_surface(sc_vec3 point, sc_vec3 near, sc_vec3 near_normal,
+                              const sc_query_hit *side)
+{
+    return side->behind ? v3_scale(near_normal, -1) : v3_norm_or(v3_sub(point, near), near_normal);
+}
+
 /* how far inside a solid a point of leg i may lie and still be found there: its length */
 static double inside_reach(const sc_creature *c, int i)
 {
@@ -1525,7 +1534,7 @@ static int rate_limited(const sc_creature *c, const sc_creature_env *env, int i,
     int goal_count = 0;
     goals[goal_count++] = sc_ik_leg_end(c->model, i, parent_pos, parent_rot, c->scale, angles);
     if (sc_query_nearest_hit(env->query, *end, inside_reach(c, i), &near, &near_normal, &side)) {
-        sc_vec3 out = side.behind ? v3_scale(near_normal, -1) : v3_norm(v3_sub(*end, near));
+        sc_vec3 out = out_of_surface(*end, near, near_normal, &side);
         goals[goal_count++] = v3_madd(near, out, CLEAR_SHARE * c->foot_radius);
     }
     double start[SC_MAX_LEG_JOINTS];
@@ -1574,9 +1583,7 @@ static double keep_clear(const sc_creature *c, const sc_creature_env *env, int i
     if (!side.behind && !grazing)
         return distance;
     /* the point off the surface's front, with the joints kept above it */
-    sc_vec3 out = side.behind       ? v3_scale(near_normal, -1)
-                  : distance > 1e-9 ? v3_scale(v3_sub(result->end, near), 1.0 / distance)
-                                    : near_normal;
+    sc_vec3 out = out_of_surface(result->end, near, near_normal, &side);
     sc_vec3 off = v3_madd(near, out, clear);
     int n = c->model->legs[i].info.joint_count;
     double retry[SC_MAX_LEG_JOINTS];
@@ -1600,12 +1607,10 @@ static double keep_clear(const sc_creature *c, const sc_creature_env *env, int i
     sc_query_hit seen_side;
     int seen_any =
         sc_query_nearest_hit(env->query, again.end, deep, &seen, &seen_normal, &seen_side);
-    double seen_distance = !seen_any          ? HUGE_VAL
-                           : seen_side.behind ? -v3_dist(seen, again.end)
-                                              : v3_dist(seen, again.end);
-    int better = !seen_any ||
-                 (!seen_side.behind && v3_dist(seen, again.end) > (side.behind ? 0 : distance)) ||
-                 (seen_side.behind && side.behind && v3_dist(seen, again.end) < distance);
+    double gap = seen_any ? v3_dist(seen, again.end) : HUGE_VAL;
+    double seen_distance = seen_any && seen_side.behind ? -gap : gap;
+    int better = !seen_any || (!seen_side.behind && gap > (side.behind ? 0 : distance)) ||
+                 (seen_side.behind && side.behind && gap < distance);
     int count = sc_ik_leg_points(c->model, i, parent_pos, parent_rot, c->scale, retry, points);
     if (better && !segments_enter_surface(c, env, points, count, &hit, &hit_normal)) {
         memcpy(angles, retry, sizeof(double) * (size_t)n);
@@ -1633,7 +1638,7 @@ static void bring_out(const sc_creature *c, const sc_creature_env *env, int i,
                               &side) ||
         !side.behind || v3_dist(near, result->end) <= shallow)
         return;
-    sc_vec3 out = v3_scale(near_normal, -1);
+    sc_vec3 out = out_of_surface(result->end, near, near_normal, &side);
     sc_vec3 goals[2] = {target, v3_madd(near, out, CLEAR_SHARE * c->foot_radius)};
     double deepest = pose_depth(c, env, i, parent_pos, parent_rot, angles);
     for (int g = 0; g < 2 && deepest > shallow; g++) {
