@@ -17,6 +17,9 @@
    into one another) */
 #define CATEGORY_HULL 4UL
 #define CATEGORY_HULL_BOX 2UL
+/* contact error reduction: for most contacts, and between two creatures' hulls */
+#define CONTACT_ERP 0.3
+#define HULL_CONTACT_ERP 0.8
 
 typedef struct physics_mesh {
     dTriMeshDataID data;
@@ -403,7 +406,12 @@ static void near_callback(void *data, dGeomID a, dGeomID b)
             contact.surface.rho = contact.surface.rho2 = PROP_ROLLING_FRICTION;
             contact.surface.rhoN = PROP_ROLLING_FRICTION;
         }
-        contact.surface.soft_erp = 0.3;
+        /* two creatures' hulls push apart firmly: their thin boxes would otherwise sink a
+           millimetre into one another for a frame or two */
+        contact.surface.soft_erp = (dGeomGetCategoryBits(a) & CATEGORY_HULL_BOX) &&
+                                           (dGeomGetCategoryBits(b) & CATEGORY_HULL_BOX)
+                                       ? HULL_CONTACT_ERP
+                                       : CONTACT_ERP;
         contact.surface.soft_cfm = 1e-5;
         contact.geom = geoms[i];
         dJointID j = dJointCreateContact(p->world, p->contacts, &contact);

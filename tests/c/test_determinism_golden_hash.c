@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x8ec9d7137da38b02ULL},
-    {"Clang-Debug", 0x8ec9d7137da38b02ULL},
+    {"GNU-Release", 0x432adbc62281bf1fULL},
+    {"Clang-Debug", 0x432adbc62281bf1fULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
