@@ -1804,18 +1804,6 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     return result.error;
 }
 
-/* whether leg planted this frame in a pose its joints could only reach with a snap (a turn
-   faster than MAX_JOINT_STEP), and may let go again with half the feet staying planted; only
-   before it has waited WAIT_FRAMES on its foothold if before_waiting */
-static int plant_snapped(const sc_creature *c, const sc_creature_env *env, int i,
-                         int before_waiting)
-{
-    const sc_leg_sim *sim = &c->legs[i];
-    return sim->just_planted && !(before_waiting && waited(sim, env, WAIT_FRAMES)) &&
-           largest_turn(c, i, sim->angles) > MAX_JOINT_STEP &&
-           (anchored_count(c) - 1) * 2 >= c->model->leg_count;
-}
-
 void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
 {
     const sc_model *m = c->model;
@@ -1856,27 +1844,20 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
             memcpy(c->legs[i].previous_angles, previous[i], sizeof previous[i]);
             error[i] = solve_leg(c, env, i, position, rotation, unholdable);
             /* a foot that planted this frame against the body's new place and cannot be held
-               from the old one without a snap waits on its foothold instead (plant_snapped),
-               until it has waited WAIT_FRAMES there */
-            if (plant_snapped(c, env, i, 1)) {
-                memcpy(c->legs[i].angles, angles[i], sizeof angles[i]);
-                memcpy(c->legs[i].previous_angles, previous[i], sizeof previous[i]);
+               from the old one without a snap waits on its foothold instead, as a touched swing:
+               as long as half the feet stay planted, and until it has waited WAIT_FRAMES there
+               (then it plants with the snap, as a waiting foot does) */
+            sc_leg_sim *sim = &c->legs[i];
+            if (sim->just_planted && !waited(sim, env, WAIT_FRAMES) &&
+                largest_turn(c, i, sim->angles) > MAX_JOINT_STEP &&
+                (anchored_count(c) - 1) * 2 >= n) {
+                memcpy(sim->angles, angles[i], sizeof angles[i]);
+                memcpy(sim->previous_angles, previous[i], sizeof previous[i]);
                 unplant(c, env, i);
                 error[i] = solve_leg(c, env, i, position, rotation, unholdable);
             }
             unholdable += c->legs[i].state == SC_LEG_STANCE &&
                           error[i] > RELEASE_SHARE * m->legs[i].info.length * c->scale;
-        }
-    }
-    /* a foot that planted this frame where its leg can only hold it with a snap waits on its
-       foothold instead, as a touched swing, however long it has waited: it plants once its leg
-       gets there turning at the bounded rate, or the stride starts again */
-    for (int i = 0; i < n; i++) {
-        if (plant_snapped(c, env, i, 0)) {
-            memcpy(c->legs[i].angles, angles[i], sizeof angles[i]);
-            memcpy(c->legs[i].previous_angles, previous[i], sizeof previous[i]);
-            unplant(c, env, i);
-            error[i] = solve_leg(c, env, i, position, rotation, 0);
         }
     }
     c->settled = 1;
@@ -1896,8 +1877,8 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
             c->legs[i].contact = end;
             start_stride(c, env, i, position, rotation,
                          m->attributes.init_duration * c->time_scale);
-            /* this frame's pose is the swing's, kept clear of the surface, not the stance's that
-               failed to hold (it may have pressed the foot into the surface) */
+            /* this frame's pose is the swing's, kept clear of the surfaces, not the failed
+               stance's (which may press the foot into the surface it could not hold) */
             memcpy(c->legs[i].angles, angles[i], sizeof angles[i]);
             memcpy(c->legs[i].previous_angles, previous[i], sizeof previous[i]);
             solve_leg(c, env, i, position, rotation, 0);

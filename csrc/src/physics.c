@@ -88,8 +88,10 @@ static void quiet_handler(int errnum, const char *msg, va_list ap)
 
 /* marks the bodies of props (their ODE user data), whose contacts carry rolling friction */
 static int prop_marker = 1;
-/* rolling and spinning friction of a prop's contacts: the torque per newton of normal force, m */
-#define PROP_ROLLING_FRICTION 0.005
+/* rolling and spinning friction of a prop's contacts: the torque per newton of normal force, m.
+   At 5 mm a rock resting on two facets of the ground kept rocking at about 1 rad/s, never slept
+   and crept 1 mm in 50 s */
+#define PROP_ROLLING_FRICTION 0.02
 
 /* where a failing ODE call returns to: ODE aborts the process once its error or debug handler
    returns, so while a step runs the handler jumps back into sc_physics_step instead */
