@@ -1804,6 +1804,17 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     return result.error;
 }
 
+/* solve_leg again from the joints the frame started with (start and start_previous), for a body
+   moved back or a leg whose state changed since its first solve */
+static double solve_leg_again(sc_creature *c, const sc_creature_env *env, int i, sc_vec3 position,
+                              sc_quat rotation, int letting_go, const double *start,
+                              const double *start_previous)
+{
+    memcpy(c->legs[i].angles, start, sizeof c->legs[i].angles);
+    memcpy(c->legs[i].previous_angles, start_previous, sizeof c->legs[i].previous_angles);
+    return solve_leg(c, env, i, position, rotation, letting_go);
+}
+
 void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
 {
     const sc_model *m = c->model;
@@ -1840,9 +1851,8 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
         sc_physics_set_angular_velocity(env->physics, c->body, v3(0, 0, 0));
         unholdable = 0;
         for (int i = 0; i < n; i++) {
-            memcpy(c->legs[i].angles, angles[i], sizeof angles[i]);
-            memcpy(c->legs[i].previous_angles, previous[i], sizeof previous[i]);
-            error[i] = solve_leg(c, env, i, position, rotation, unholdable);
+            error[i] =
+                solve_leg_again(c, env, i, position, rotation, unholdable, angles[i], previous[i]);
             /* a foot that planted this frame against the body's new place and cannot be held
                from the old one without a snap waits on its foothold instead, as a touched swing:
                as long as half the feet stay planted, and until it has waited WAIT_FRAMES there
@@ -1851,10 +1861,9 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
             if (sim->just_planted && !waited(sim, env, WAIT_FRAMES) &&
                 largest_turn(c, i, sim->angles) > MAX_JOINT_STEP &&
                 (anchored_count(c) - 1) * 2 >= n) {
-                memcpy(sim->angles, angles[i], sizeof angles[i]);
-                memcpy(sim->previous_angles, previous[i], sizeof previous[i]);
                 unplant(c, env, i);
-                error[i] = solve_leg(c, env, i, position, rotation, unholdable);
+                error[i] = solve_leg_again(c, env, i, position, rotation, unholdable, angles[i],
+                                           previous[i]);
             }
             unholdable += c->legs[i].state == SC_LEG_STANCE &&
                           error[i] > RELEASE_SHARE * m->legs[i].info.length * c->scale;
@@ -1879,9 +1888,7 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
                          m->attributes.init_duration * c->time_scale);
             /* this frame's pose is the swing's, kept clear of the surfaces, not the failed
                stance's (which may press the foot into the surface it could not hold) */
-            memcpy(c->legs[i].angles, angles[i], sizeof angles[i]);
-            memcpy(c->legs[i].previous_angles, previous[i], sizeof previous[i]);
-            solve_leg(c, env, i, position, rotation, 0);
+            solve_leg_again(c, env, i, position, rotation, 0, angles[i], previous[i]);
         }
         c->legs[i].just_planted = 0;
         if (c->legs[i].state != SC_LEG_STANCE &&

@@ -382,6 +382,12 @@ static void near_callback(void *data, dGeomID a, dGeomID b)
     int ma = da ? *da : 0, mb = db ? *db : 0;
     double mu = ma == mb ? p->friction[ma] : sqrt(p->friction[ma] * p->friction[mb]);
     double bounce = fmax(p->restitution[ma], p->restitution[mb]);
+    /* two creatures' hulls push apart firmly: their thin boxes would otherwise sink a
+       millimetre into one another for a frame or two */
+    double erp = (dGeomGetCategoryBits(a) & CATEGORY_HULL_BOX) &&
+                         (dGeomGetCategoryBits(b) & CATEGORY_HULL_BOX)
+                     ? HULL_CONTACT_ERP
+                     : CONTACT_ERP;
     dContactGeom geoms[PHYSICS_CONTACTS_PER_PAIR];
     int n = dCollide(a, b, PHYSICS_CONTACTS_PER_PAIR, geoms, sizeof(dContactGeom));
     for (int i = 0; i < n; i++) {
@@ -408,12 +414,7 @@ static void near_callback(void *data, dGeomID a, dGeomID b)
             contact.surface.rho = contact.surface.rho2 = PROP_ROLLING_FRICTION;
             contact.surface.rhoN = PROP_ROLLING_FRICTION;
         }
-        /* two creatures' hulls push apart firmly: their thin boxes would otherwise sink a
-           millimetre into one another for a frame or two */
-        contact.surface.soft_erp = (dGeomGetCategoryBits(a) & CATEGORY_HULL_BOX) &&
-                                           (dGeomGetCategoryBits(b) & CATEGORY_HULL_BOX)
-                                       ? HULL_CONTACT_ERP
-                                       : CONTACT_ERP;
+        contact.surface.soft_erp = erp;
         contact.surface.soft_cfm = 1e-5;
         contact.geom = geoms[i];
         dJointID j = dJointCreateContact(p->world, p->contacts, &contact);
