@@ -84,6 +84,13 @@
 #define AHEAD_COS 0.7
 /* a foot that strikes a surface too steep to hold slides down it this long (s at scale 1) */
 #define SLIP_TIME 0.15
+/* a searching foot farther than HOP_SHARE foot radii from the surface it found hops there, its
+   path at least HOP_HEIGHT_SHARE of the leg's stride height high */
+#define HOP_SHARE 2.0
+#define HOP_HEIGHT_SHARE 0.5
+/* a swing past TOUCHDOWN_PHASE of its path whose foot comes down on a surface it can hold
+   anchors there (the foot is not dragged along it toward the node's foothold) */
+#define TOUCHDOWN_PHASE 0.5
 /* ... over this share of the leg's length */
 #define SLIP_SHARE 0.4
 /* while falling, feet do not take hold of surfaces facing down more than this (cosine) */
@@ -214,6 +221,7 @@ static void anchor(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 
     sim->normal = normal;
     sim->pending = 0;
     sim->search_probe = 0;
+    sim->hopping = 0;
     sc_physics_set_position(env->physics, sim->body, v3_madd(point, normal, c->foot_radius));
     sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
     sc_physics_set_held(env->physics, sim->body, 1);
@@ -525,6 +533,18 @@ static int path_blocked(const sc_creature *c, const sc_creature_env *env, const 
     return sc_query_any_hit(env->query, samples, from, dir, length);
 }
 
+/* the normal of the surface a stride lifts off: the one under the foot (a searching foot may rest
+   on another than it last stood on), else the foothold it last stood on */
+static sc_vec3 lift_off_normal(const sc_creature *c, const sc_creature_env *env,
+                               const sc_leg_sim *sim)
+{
+    sc_vec3 under, normal;
+    if (sim->state != SC_LEG_STANCE &&
+        sc_query_nearest(env->query, sim->reached, 2.0 * c->foot_radius, &under, &normal))
+        return normal;
+    return sim->normal;
+}
+
 /* the length of a stride's path, summed over short chords */
 static double bezier_length(const sc_leg_sim *sim)
 {
@@ -543,14 +563,14 @@ static double bezier_length(const sc_leg_sim *sim)
 /* a cubic Bezier stride from the target's origin onto the foothold: lifting off along the
    origin's normal, arriving along the foothold's, and ending just inside it so that it strikes */
 static void plan_bezier(sc_creature *c, const sc_creature_env *env, sc_leg_sim *sim, sc_vec3 up,
-                        sc_vec3 hold, sc_vec3 hold_normal, double height)
+                        sc_vec3 origin_normal, sc_vec3 hold, sc_vec3 hold_normal, double height)
 {
     sc_vec3 goal = v3_madd(hold, hold_normal, c->foot_radius);
     sc_vec3 span = v3_sub(goal, sim->origin);
     double length = v3_len(span);
     sc_vec3 d =
         v3_norm_or(span, quat_rotate(sc_physics_rotation(env->physics, c->body), v3(1, 0, 0)));
-    sc_vec3 lift = v3_norm_or(v3_reject(v3_add(v3_add(sim->normal, hold_normal), up), d), up);
+    sc_vec3 lift = v3_norm_or(v3_reject(v3_add(v3_add(origin_normal, hold_normal), up), d), up);
     if (length < 1e-9)
         length = 1e-9;
     sim->direction = d;
@@ -560,7 +580,7 @@ static void plan_bezier(sc_creature *c, const sc_creature_env *env, sc_leg_sim *
     sim->path.segment_count = 1;
     for (int attempt = 0; attempt < 4; attempt++) {
         sim->height = height;
-        sc_vec3 p1 = v3_scale(sim->normal, 1.3 * height);
+        sc_vec3 p1 = v3_scale(origin_normal, 1.3 * height);
         sc_vec3 p2 = v3_madd(span, hold_normal, 1.3 * height);
         sc_vec3 p3 = v3_madd(span, hold_normal, -1.5 * c->foot_radius);
         double(*cp)[2] = sim->path.control[0];
@@ -646,7 +666,8 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
             even = 0;
     }
     if (!even) {
-        plan_bezier(c, env, sim, up, hold, hold_normal, fmax(height, 0.25 * v3_dist(origin, hold)));
+        plan_bezier(c, env, sim, up, sim->normal, hold, hold_normal,
+                    fmax(height, 0.25 * v3_dist(origin, hold)));
         /* a Bezier strikes at its end: the same swing time as the ellipse's half path, longer
            for a path so long that the foot could not keep up with the ellipse's pace */
         double pace = longest / (0.5 * sim->duration);
@@ -660,7 +681,51 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     sim->state = SC_LEG_SWING;
     sim->pending = 0;
     sim->search_probe = 0;
+    sim->hopping = 0;
     sc_physics_set_held(env->physics, sim->body, 0);
+}
+
+/* the search reflex's foot goes to the surface it found over a short Bezier hop, lifted off
+   the surface it is on, rather than dragged along it; the hop is a swing that, if it strikes
+   nothing it can hold, hands back to the search where it left off */
+static void start_hop(sc_creature *c, const sc_creature_env *env, int leg, sc_quat rotation,
+                      sc_vec3 point, sc_vec3 normal)
+{
+    const sc_leg_attr *la = &c->model->attributes.legs[leg];
+    sc_leg_sim *sim = &c->legs[leg];
+    sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    sc_vec3 origin = sc_physics_position(env->physics, sim->body);
+    double height =
+        fmax(HOP_HEIGHT_SHARE * la->max_height * c->scale, 0.25 * v3_dist(origin, point));
+    sim->origin = origin;
+    plan_bezier(c, env, sim, up, lift_off_normal(c, env, sim), point, normal, height);
+    /* at the pace of a stride's swing, and never shorter than a swing may be */
+    double swing = 0.5 * c->model->attributes.init_duration * c->time_scale;
+    double pace = la->max_stride * c->scale / swing;
+    sim->duration = fmax(SWING_FRAMES * env->frame_dt, bezier_length(sim) / pace);
+    sim->elapsed = 0;
+    sim->phase = 0;
+    sim->touched = 0;
+    sim->cleared = 0;
+    sim->slipping = 0;
+    sim->prop = -1;
+    sim->state = SC_LEG_SWING;
+    sim->pending = 0;
+    sim->hopping = 1;
+    sc_physics_set_held(env->physics, sim->body, 0);
+}
+
+/* a swing that found no hold hands its leg to the search reflex; a search's hop goes on with
+   the probes it had tried */
+static void begin_search(sc_creature *c, const sc_creature_env *env, int leg)
+{
+    sc_leg_sim *sim = &c->legs[leg];
+    sim->state = SC_LEG_SEARCH;
+    if (!sim->hopping)
+        sim->search_probe = 0;
+    sim->hopping = 0;
+    sim->touched = 0;
+    sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
 }
 
 /* the body looks ahead, as far as its front legs reach, for a surface across its way: a wall or
@@ -1117,10 +1182,11 @@ static int may_land(const sc_leg_sim *sim, const sc_creature_env *env)
            (sim->cleared || sim->elapsed >= sim->duration + LIFT_GRACE * env->frame_dt - 1e-12);
 }
 
-/* whether the foot of leg, searching or landing, where the last pose put it, touches a surface
-   it can hold (within TOUCH_SHARE of a foot radius, or NEAR_TOUCH_SHARE): then it anchors there,
-   rather than be dragged along it while its node is elsewhere; the surface point goes to *point and
-   its normal to *normal. Each pose is checked once */
+/* whether the foot of leg, searching or landing (its node resting on its foothold, or past
+   TOUCHDOWN_PHASE of a swing that has lifted it clear), where the last pose put it, touches a
+   surface it can hold (within TOUCH_SHARE of a foot radius, or NEAR_TOUCH_SHARE): then it anchors
+   there, rather than be dragged along it while its node is elsewhere; the surface point goes to
+   *point and its normal to *normal. Each pose is checked once */
 static int foot_touches(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 position,
                         sc_quat rotation, sc_vec3 coxa, sc_vec3 *point, sc_vec3 *normal)
 {
@@ -1128,9 +1194,10 @@ static int foot_touches(sc_creature *c, const sc_creature_env *env, int leg, sc_
     if (!sim->reached_fresh)
         return 0;
     sim->reached_fresh = 0;
-    /* a search, or a swing whose node already rests on its foothold */
-    int landing = sim->state == SC_LEG_SEARCH || (sim->state == SC_LEG_SWING && sim->touched &&
-                                                  sim->slipping <= 0 && may_land(sim, env));
+    /* a search, or a swing whose node already rests on its foothold or that is coming down */
+    int coming_down = sim->state == SC_LEG_SWING && (sim->touched || sim->phase >= TOUCHDOWN_PHASE);
+    int landing =
+        sim->state == SC_LEG_SEARCH || (coming_down && sim->slipping <= 0 && may_land(sim, env));
     if (!landing)
         return 0;
     if (!sc_query_nearest(env->query, sim->reached, NEAR_TOUCH_SHARE * c->foot_radius, point,
@@ -1225,10 +1292,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                        struck and the search reflex takes over from there */
                     sc_physics_set_position(env->physics, sim->body,
                                             v3_madd(point, normal, c->foot_radius));
-                    sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
-                    sim->state = SC_LEG_SEARCH;
-                    sim->search_probe = 0;
-                    sim->touched = 0;
+                    begin_search(c, env, i);
                 } else if (may_land(sim, env) &&
                            foot_can_plant(c, i, position, rotation, point, normal, 1)) {
                     anchor(c, env, i, point, normal);
@@ -1237,10 +1301,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                     rest_node_on(c, env, i, point, normal);
                 }
             } else if (sim->elapsed >= sim->duration) {
-                sim->state = SC_LEG_SEARCH;
-                sim->search_probe = 0;
-                sim->touched = 0;
-                sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
+                begin_search(c, env, i);
             }
         } else if (sim->state == SC_LEG_SEARCH && sim->touched) {
             /* a surface found: the foot plants on it once it has got there, turning faster after
@@ -1268,6 +1329,9 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             if (found > 0 && foot_can_plant(c, i, position, rotation, point, normal, 1)) {
                 anchor(c, env, i, point, normal);
                 orient = 1;
+            } else if (found > 0 && v3_dist(sim->reached, point) > HOP_SHARE * c->foot_radius) {
+                /* the foot hops over to the surface found */
+                start_hop(c, env, i, rotation, point, normal);
             } else if (found > 0) {
                 /* the target node goes to the surface found and waits for the foot there */
                 rest_node_on(c, env, i, point, normal);
@@ -1328,6 +1392,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                 continue;
             sim->state = SC_LEG_SEARCH;
             sim->search_probe = 0;
+            sim->hopping = 0;
             sim->touched = 0;
             sim->prop = -1;
             sc_physics_set_held(env->physics, sim->body, 0);

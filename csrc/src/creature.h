@@ -43,6 +43,7 @@ typedef struct sc_leg_sim {
     int just_planted;  /* anchored since the last pose was solved */
     sc_vec3 touch_point, touch_normal;
     int search_probe; /* search reflex: probes tried so far */
+    int hopping;      /* the swing is a search's hop to a surface it found */
     /* the surface the foot stands on */
     int prop;              /* the prop it is anchored on, or -1 */
     int material;          /* material of the surface last struck */
