@@ -45,6 +45,8 @@ update OPEN from the run and paste the table into README.md, in one command,
         --python-exit-code 1 -P tests/blender/run.py -- -k test_scenarios
 
 (or ``python3 tests/blender/scenario_table.py out/scenarios.json --update`` from a run's JSON).
+``SCUTTLE_SCENARIO_SEED`` bakes every cell with another seed (default 3, the seed OPEN and the
+README's table are for), to tell a change's effect from one seed's luck; do not update with it.
 """
 
 from __future__ import annotations
@@ -70,7 +72,7 @@ SCALES = (1, 10)
 UPDATE = os.environ.get("SCUTTLE_SCENARIO_UPDATE", "") not in ("", "0")
 
 FPS = 60
-SEED = 3
+SEED = int(os.environ.get("SCUTTLE_SCENARIO_SEED", "3"))
 ARRIVE = 0.02            # metres at scale 1, times the scale
 GOAL_TOLERANCE = 3.0     # rest heights
 SETTLE_SECONDS = 0.5     # at scale 1, times √scale
