@@ -594,6 +594,20 @@ static void plan_bezier(sc_creature *c, const sc_creature_env *env, sc_leg_sim *
     }
 }
 
+/* sim's leg lets go and swings along the path just planned; hopping: the swing is a search's hop */
+static void take_off(const sc_creature_env *env, sc_leg_sim *sim, int hopping)
+{
+    sim->elapsed = 0;
+    sim->touched = 0;
+    sim->cleared = 0;
+    sim->slipping = 0;
+    sim->prop = -1;
+    sim->state = SC_LEG_SWING;
+    sim->pending = 0;
+    sim->hopping = hopping;
+    sc_physics_set_held(env->physics, sim->body, 0);
+}
+
 /* whether an anchored foot lags its rest place by more than its stride (limb integrity) */
 static int trailing(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation)
 {
@@ -673,16 +687,8 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
         double pace = longest / (0.5 * sim->duration);
         sim->duration = fmax(0.5 * sim->duration, bezier_length(sim) / pace);
     }
-    sim->elapsed = 0;
-    sim->touched = 0;
-    sim->cleared = 0;
-    sim->slipping = 0;
-    sim->prop = -1;
-    sim->state = SC_LEG_SWING;
-    sim->pending = 0;
     sim->search_probe = 0;
-    sim->hopping = 0;
-    sc_physics_set_held(env->physics, sim->body, 0);
+    take_off(env, sim, 0);
 }
 
 /* the search reflex's foot goes to the surface it found over a short Bezier hop, lifted off
@@ -703,16 +709,8 @@ static void start_hop(sc_creature *c, const sc_creature_env *env, int leg, sc_qu
     double swing = 0.5 * c->model->attributes.init_duration * c->time_scale;
     double pace = la->max_stride * c->scale / swing;
     sim->duration = fmax(SWING_FRAMES * env->frame_dt, bezier_length(sim) / pace);
-    sim->elapsed = 0;
     sim->phase = 0;
-    sim->touched = 0;
-    sim->cleared = 0;
-    sim->slipping = 0;
-    sim->prop = -1;
-    sim->state = SC_LEG_SWING;
-    sim->pending = 0;
-    sim->hopping = 1;
-    sc_physics_set_held(env->physics, sim->body, 0);
+    take_off(env, sim, 1);
 }
 
 /* a swing that found no hold hands its leg to the search reflex; a search's hop goes on with
