@@ -2187,6 +2187,7 @@ PyMODINIT_FUNC PyInit__scuttle(void)
         PyModule_AddIntConstant(module, "LEG_SWING", SC_LEG_SWING) < 0 ||
         PyModule_AddIntConstant(module, "LEG_SEARCH", SC_LEG_SEARCH) < 0 ||
         PyModule_AddIntConstant(module, "FLAG_STRETCHED", SC_FLAG_STRETCHED) < 0 ||
+        PyModule_AddIntConstant(module, "FLAG_HOP", SC_FLAG_HOP) < 0 ||
         PyModule_AddStringConstant(module, "__version__", sc_version()) < 0)
         goto fail;
     return module;

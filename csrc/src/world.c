@@ -374,7 +374,7 @@ sc_status sc_world_read_creature(const sc_world *w, int id, sc_creature_output *
         if (out->leg_states)
             out->leg_states[i] = sim->state;
         if (out->leg_flags)
-            out->leg_flags[i] = sim->flags;
+            out->leg_flags[i] = sim->flags | (sim->hopping ? SC_FLAG_HOP : 0);
         if (out->phases)
             out->phases[i] = sim->phase;
         if (out->targets)

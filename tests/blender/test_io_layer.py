@@ -130,7 +130,7 @@ def test_metrics_detect_sliding_and_penetration():
 
 def test_report_layout(tmp_path):
     outputs = {"leg_states": np.array([[0, 1], [2, 0]], np.int32),
-               "leg_flags": np.array([[0, 1], [0, 0]], np.int32),
+               "leg_flags": np.array([[0, 3], [0, 0]], np.int32),
                "targets": np.arange(12, dtype=float).reshape(2, 2, 3),
                "contacts": np.ones((2, 2, 3)), "root_position": np.zeros((2, 3))}
     data = report.build_report({"species": "x"}, [1, 2], ["L1", "R1"], outputs)
@@ -139,8 +139,9 @@ def test_report_layout(tmp_path):
     back = json.loads(path.read_text())
     assert back["legs"] == ["L1", "R1"] and back["species"] == "x"
     leg = back["frames"][0]["legs"][1]
-    assert leg == {"leg": "R1", "state": "swing", "stretched": True, "target": [3.0, 4.0, 5.0],
-                   "contact": [1.0, 1.0, 1.0]}
+    assert leg == {"leg": "R1", "state": "swing", "stretched": True, "hopping": True,
+                   "target": [3.0, 4.0, 5.0], "contact": [1.0, 1.0, 1.0]}
+    assert back["frames"][0]["legs"][0]["hopping"] is False
     assert back["frames"][1]["legs"][0]["state"] == "search"
     assert back["frames"][1]["anchored"] == 1
 

@@ -19,9 +19,10 @@ static sc_world *world_with(test_mesh *mesh)
     return world;
 }
 
-/* a huntsman walking straight over the edge with seed; adds up its searches and how they end */
-static void walk_over_the_edge(sc_model *model, uint64_t seed, int *searches, int *found_below,
-                               int *found_elsewhere, int *retracted)
+/* a huntsman walking straight over the edge with seed; adds up its searches, their hops to the
+   surfaces they found, and how they end */
+static void walk_over_the_edge(sc_model *model, uint64_t seed, int *searches, int *hops,
+                               int *found_below, int *found_elsewhere, int *retracted)
 {
     test_mesh mesh = test_flat_ground(2.0);
     test_mesh_box(&mesh, (const double[3]){-0.5, -0.4, 0.0}, (const double[3]){EDGE, 0.4, TOP});
@@ -38,24 +39,35 @@ static void walk_over_the_edge(sc_model *model, uint64_t seed, int *searches, in
     sc_steering steer = {SC_STEER_VELOCITY, {0.2, 0, 0}, {0, 0, 0}, 0, 0};
     sc_world_set_steering(world, id, &steer, err, sizeof err);
     int legs = sc_model_leg_count(model);
-    int32_t states[SC_MAX_LEGS], previous[SC_MAX_LEGS];
+    int32_t states[SC_MAX_LEGS], previous[SC_MAX_LEGS], flags[SC_MAX_LEGS],
+        previous_flags[SC_MAX_LEGS];
     double contacts[3 * SC_MAX_LEGS], normals[3 * SC_MAX_LEGS];
     sc_creature_output out = {0};
     out.leg_states = states;
+    out.leg_flags = flags;
     out.contacts = contacts;
     out.contact_normals = normals;
     sc_world_read_creature(world, id, &out);
-    for (int l = 0; l < legs; l++)
+    for (int l = 0; l < legs; l++) {
         previous[l] = states[l];
+        previous_flags[l] = flags[l];
+    }
     for (int f = 0; f < 180; f++) {
         sc_world_step(world, 1.0 / 60, err, sizeof err);
         sc_world_read_creature(world, id, &out);
         for (int l = 0; l < legs; l++) {
-            if (states[l] == SC_LEG_SEARCH && previous[l] == SC_LEG_SWING)
+            int hopping = states[l] == SC_LEG_SWING && (flags[l] & SC_FLAG_HOP);
+            int was_hopping = previous[l] == SC_LEG_SWING && (previous_flags[l] & SC_FLAG_HOP);
+            /* a hop hands back to the search it belongs to: not a new one */
+            if (states[l] == SC_LEG_SEARCH && previous[l] == SC_LEG_SWING && !was_hopping)
                 (*searches)++;
-            if (previous[l] == SC_LEG_SEARCH && states[l] == SC_LEG_SWING)
+            if (previous[l] == SC_LEG_SEARCH && hopping)
+                (*hops)++;
+            /* a search, or its hop, that gives up retracts with a fresh stride */
+            if ((previous[l] == SC_LEG_SEARCH || was_hopping) && states[l] == SC_LEG_SWING &&
+                !hopping)
                 (*retracted)++;
-            if (previous[l] == SC_LEG_SEARCH && states[l] == SC_LEG_STANCE) {
+            if ((previous[l] == SC_LEG_SEARCH || was_hopping) && states[l] == SC_LEG_STANCE) {
                 /* below the edge: on the platform's front face or lower */
                 const double *c = contacts + 3 * l, *n = normals + 3 * l;
                 if (c[2] < TOP - 1e-3 || n[0] > 0.7)
@@ -64,6 +76,7 @@ static void walk_over_the_edge(sc_model *model, uint64_t seed, int *searches, in
                     (*found_elsewhere)++;
             }
             previous[l] = states[l];
+            previous_flags[l] = flags[l];
         }
     }
     sc_world_free(world);
@@ -73,12 +86,13 @@ static void search_reflex_finds_the_surface_below_a_precipice(sc_model *model)
 {
     /* whether a given walk's feet search where the surface below is in reach is down to its
        seed: four walks together */
-    int searches = 0, found_below = 0, found_elsewhere = 0, retracted = 0;
+    int searches = 0, hops = 0, found_below = 0, found_elsewhere = 0, retracted = 0;
     for (uint64_t seed = 1; seed <= 4; seed++)
-        walk_over_the_edge(model, seed, &searches, &found_below, &found_elsewhere, &retracted);
-    printf("over the edge, 4 seeds: %d searches, %d found a surface below the edge, %d elsewhere, "
-           "%d retracted\n",
-           searches, found_below, found_elsewhere, retracted);
+        walk_over_the_edge(model, seed, &searches, &hops, &found_below, &found_elsewhere,
+                           &retracted);
+    printf("over the edge, 4 seeds: %d searches (%d hops), %d found a surface below the edge, %d "
+           "elsewhere, %d retracted\n",
+           searches, hops, found_below, found_elsewhere, retracted);
     CHECKF(searches >= 1, "no foot failed to strike at the edge (%d searches)", searches);
     CHECKF(found_below >= 1, "no search found the surface below the edge");
 }

@@ -90,7 +90,7 @@ def three_bone_arrays():
 
 def test_module_constants():
     assert (sc.LEG_STANCE, sc.LEG_SWING, sc.LEG_SEARCH) == (0, 1, 2)
-    assert sc.FLAG_STRETCHED == 1
+    assert (sc.FLAG_STRETCHED, sc.FLAG_HOP) == (1, 2)
     assert re.fullmatch(r"\d+\.\d+\.\d+", sc.__version__)
     assert issubclass(sc.ScuttleError, Exception)
 
@@ -512,7 +512,10 @@ def test_world_run_walks_toward_goal():
         if out[key].dtype == np.float64:
             assert not np.isnan(out[key]).any(), key
     assert np.isin(out["leg_states"], [sc.LEG_STANCE, sc.LEG_SWING, sc.LEG_SEARCH]).all()
-    assert ((out["leg_flags"] & ~sc.FLAG_STRETCHED) == 0).all()
+    assert ((out["leg_flags"] & ~(sc.FLAG_STRETCHED | sc.FLAG_HOP)) == 0).all()
+    # a hop is a swing
+    hopping = (out["leg_flags"] & sc.FLAG_HOP) != 0
+    assert (out["leg_states"][hopping] == sc.LEG_SWING).all()
     assert np.allclose(quat_norms(out["root_rotation"]), 1.0, atol=1e-6)
     assert np.allclose(quat_norms(out["bone_rotations"]), 1.0, atol=1e-6)
     # the body moved toward the goal, at least half and at most all the way MaxSpeed allows

@@ -11,6 +11,9 @@ import numpy as np
 
 REPORT_VERSION = 1
 LEG_STATE_NAMES = {0: "stance", 1: "swing", 2: "search"}
+# the core's per-leg flag bits (SC_FLAG_STRETCHED, SC_FLAG_HOP)
+FLAG_STRETCHED = 1
+FLAG_HOP = 2
 
 
 def _vector(row: np.ndarray) -> list[float] | None:
@@ -43,7 +46,8 @@ def build_report(meta: dict[str, Any], frames: Sequence[int], leg_names: Sequenc
             state = int(states[row, leg])
             entry: dict[str, Any] = {"leg": name, "state": LEG_STATE_NAMES.get(state, str(state))}
             if flags is not None:
-                entry["stretched"] = bool(int(flags[row, leg]) & 1)
+                entry["stretched"] = bool(int(flags[row, leg]) & FLAG_STRETCHED)
+                entry["hopping"] = bool(int(flags[row, leg]) & FLAG_HOP)
             if targets is not None:
                 entry["target"] = _vector(targets[row, leg])
             if contacts is not None:

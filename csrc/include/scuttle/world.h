@@ -99,9 +99,10 @@ typedef enum sc_leg_state {
     SC_LEG_SEARCH = 2  /* failed to strike: probing for a surface (search reflex) */
 } sc_leg_state;
 
-/** Flags raised by the regulator modules, per leg. */
+/** Flags raised by the regulator modules and reflexes, per leg. */
 enum {
-    SC_FLAG_STRETCHED = 1 /* limb integrity: the target is beyond the comfortable reach */
+    SC_FLAG_STRETCHED = 1, /* limb integrity: the target is beyond the comfortable reach */
+    SC_FLAG_HOP = 2        /* the swing is the search reflex's hop to a surface it found */
 };
 
 /** Caller-owned output arrays for one creature; NULL arrays are skipped. */
