@@ -533,14 +533,13 @@ static int path_blocked(const sc_creature *c, const sc_creature_env *env, const 
     return sc_query_any_hit(env->query, samples, from, dir, length);
 }
 
-/* the normal of the surface a stride lifts off: the one under the foot (a searching foot may rest
-   on another than it last stood on), else the foothold it last stood on */
+/* the normal of the surface a searching foot lifts off: the one under it (it may rest on another
+   than it last stood on), else the foothold it last stood on */
 static sc_vec3 lift_off_normal(const sc_creature *c, const sc_creature_env *env,
                                const sc_leg_sim *sim)
 {
     sc_vec3 under, normal;
-    if (sim->state != SC_LEG_STANCE &&
-        sc_query_nearest(env->query, sim->reached, 2.0 * c->foot_radius, &under, &normal))
+    if (sc_query_nearest(env->query, sim->reached, 2.0 * c->foot_radius, &under, &normal))
         return normal;
     return sim->normal;
 }
@@ -713,8 +712,8 @@ static void start_hop(sc_creature *c, const sc_creature_env *env, int leg, sc_qu
     take_off(env, sim, 1);
 }
 
-/* a swing that found no hold hands its leg to the search reflex; a search's hop goes on with
-   the probes it had tried */
+/* leg goes over to the search reflex (a swing that found no hold, a foot let go when adhesion
+   fails); a search's hop goes on with the probes it had tried */
 static void begin_search(sc_creature *c, const sc_creature_env *env, int leg)
 {
     sc_leg_sim *sim = &c->legs[leg];
@@ -1388,13 +1387,9 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             sc_leg_sim *sim = &c->legs[i];
             if (sim->state != SC_LEG_STANCE)
                 continue;
-            sim->state = SC_LEG_SEARCH;
-            sim->search_probe = 0;
-            sim->hopping = 0;
-            sim->touched = 0;
             sim->prop = -1;
             sc_physics_set_held(env->physics, sim->body, 0);
-            sc_physics_set_velocity(env->physics, sim->body, v3(0, 0, 0));
+            begin_search(c, env, i);
         }
         return;
     }
