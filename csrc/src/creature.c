@@ -70,6 +70,9 @@
    and gives up after this many when its leg still cannot get there */
 #define WAIT_FRAMES 3.0
 #define GIVE_UP_FRAMES 4.0
+/* ... but only from within this many foot radii of its foothold: from farther, the foot would be
+   seen jumping there, and its leg's joints snapping */
+#define SNAP_SHARE 4.0
 /* the most frames in a row a planted leg holds the body back (solve_pose) */
 #define HOLD_BACK_FRAMES 6
 /* the fewest animation frames a swing spans */
@@ -1107,13 +1110,17 @@ static int waited(const sc_leg_sim *sim, const sc_creature_env *env, double fram
 }
 
 /* whether a foot can plant on point from where the leg holds it: its IK gets there, and while
-   bounded, without a joint turning faster than MAX_JOINT_STEP */
+   bounded, without a joint turning faster than MAX_JOINT_STEP (unbounded, from no farther than
+   SNAP_SHARE foot radii) */
 static int foot_can_plant(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation,
                           sc_vec3 point, sc_vec3 normal, int bounded)
 {
     const sc_leg_sim *sim = &c->legs[leg];
-    if (v3_dist(sim->reached, point) <= 2 * c->foot_radius)
+    double away = v3_dist(sim->reached, point);
+    if (away <= 2 * c->foot_radius)
         return 1;
+    if (!bounded && away > SNAP_SHARE * c->foot_radius)
+        return 0;
     /* the answer nearest the leg's pose, from that pose alone */
     sc_vec3 parent_pos;
     sc_quat parent_rot;
