@@ -73,6 +73,9 @@
 /* ... but only from within this many foot radii of its foothold: from farther, the foot would be
    seen jumping there, and its leg's joints snapping */
 #define SNAP_SHARE 4.0
+/* how far, in foot radii, the coxa may lie behind the tangent plane of a foothold on a convex
+   surface (a pole, a knot's tube), whose far side a leg wraps round to */
+#define FACING_SLACK 4.0
 /* the most frames in a row a planted leg holds the body back (solve_pose) */
 #define HOLD_BACK_FRAMES 6
 /* the fewest animation frames a swing spans */
@@ -408,12 +411,13 @@ static int leg_reaches(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
     return result.error <= UNREACHABLE_SHARE * c->model->legs[leg].info.length * c->scale;
 }
 
-/* whether leg can stand on point, a surface with normal there: it faces the coxa (never the far
-   side of a thin wall), lies within reach, and the leg's IK gets there */
+/* whether leg can stand on point, a surface with normal there: it faces the coxa, or turns away
+   from it by no more than FACING_SLACK foot radii (a leg wrapping round a pole; never the far side
+   of a wall thicker than that), lies within reach, and the leg's IK gets there */
 static int foothold_holds(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation,
                           sc_vec3 coxa, sc_vec3 point, sc_vec3 normal)
 {
-    return v3_dot(normal, v3_sub(coxa, point)) > 0 &&
+    return v3_dot(normal, v3_sub(coxa, point)) > -FACING_SLACK * c->foot_radius &&
            v3_dist(point, coxa) <= 0.95 * c->model->legs[leg].reach * c->scale &&
            leg_reaches(c, leg, position, rotation, point, normal);
 }

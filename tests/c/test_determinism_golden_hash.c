@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x9cabe333376ac8d3ULL},
-    {"Clang-Debug", 0x9cabe333376ac8d3ULL},
+    {"GNU-Release", 0xf27e1fb4bc7acdc8ULL},
+    {"Clang-Debug", 0xf27e1fb4bc7acdc8ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
