@@ -157,8 +157,8 @@ static void check_preset_overrides(void)
         CHECK(t.leg_count == 8 && t.gait == SC_GAIT_WAVE);
         for (int l = 0; l < 8; l++) {
             CHECK(near(t.legs[l].max_height, l % 4 == 0 ? 0.006 : 0.005));
-            CHECK(sc_attributes_joint(&t, l, "femur")->limit_min == (l % 4 == 0 ? -60 : -50));
-            CHECK(sc_attributes_joint(&t, l, "coxa")->limit_min == -25);
+            CHECK(sc_attributes_joint(&t, l, "femur")->limit_min == (l % 4 == 0 ? -75 : -65));
+            CHECK(sc_attributes_joint(&t, l, "coxa")->limit_min == -35);
         }
         CHECK(near(t.legs[1].max_stride, 0.02) && near(t.legs[5].max_stride, 0.02));
         CHECK(near(t.legs[3].max_stride, 0.023) && near(t.legs[7].max_stride, 0.023));
