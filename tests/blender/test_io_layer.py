@@ -128,6 +128,15 @@ def test_metrics_detect_sliding_and_penetration():
     assert q.runs_per_leg == [2, 1]
 
 
+def test_report_codes_match_the_core():
+    # the report names the core's leg states and flag bits without loading the extension
+    from scuttle.io import extension
+    sc = extension.load()
+    assert report.LEG_STATE_NAMES == {sc.LEG_STANCE: "stance", sc.LEG_SWING: "swing",
+                                      sc.LEG_SEARCH: "search"}
+    assert (report.FLAG_STRETCHED, report.FLAG_HOP) == (sc.FLAG_STRETCHED, sc.FLAG_HOP)
+
+
 def test_report_layout(tmp_path):
     outputs = {"leg_states": np.array([[0, 1], [2, 0]], np.int32),
                "leg_flags": np.array([[0, 3], [0, 0]], np.int32),
