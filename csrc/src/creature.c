@@ -76,6 +76,9 @@
 /* how far, in foot radii, the coxa may lie behind the tangent plane of a foothold on a convex
    surface (a pole, a knot's tube), whose far side a leg wraps round to */
 #define FACING_SLACK 4.0
+/* farther round a convex surface, a leg reaches a foothold when its knee, this share of the leg's
+   reach off the foothold along its normal, is in view of the coxa */
+#define WRAP_SHARE 0.3
 /* the most frames in a row a planted leg holds the body back (solve_pose) */
 #define HOLD_BACK_FRAMES 6
 /* the fewest animation frames a swing spans */
@@ -371,13 +374,27 @@ static void leg_parent(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
     *parent_rot = quat_mul(root_rotation, quat_mul(root_inverse, m->rest_world_rot[parent]));
 }
 
+/* the coxa of leg with the body at position and rotation or, when a surface lies between the
+   body's centre and it (a body rolled against a pole), the last point before that surface in
+   view of the centre: rays cast from inside a solid would find its inner faces */
+static sc_vec3 coxa_in_view(const sc_creature *c, const sc_creature_env *env, int leg,
+                            sc_vec3 position, sc_quat rotation)
+{
+    sc_vec3 out = quat_rotate(rotation, v3_scale(c->model->legs[leg].coxa_body, c->scale));
+    double distance = v3_len(out), t;
+    sc_vec3 n;
+    if (distance > 1e-12 &&
+        sc_query_raycast(env->query, position, v3_scale(out, 1.0 / distance), distance, &t, &n))
+        return v3_madd(position, out, fmax(0.0, t - c->foot_radius) / distance);
+    return v3_add(position, out);
+}
+
 /* p, or where the line from the coxa toward it first meets a surface: a foot point seen from
    the coxa, never behind a surface (inside a solid) */
 static sc_vec3 in_view_of_coxa(const sc_creature *c, const sc_creature_env *env, int leg,
                                sc_vec3 position, sc_quat rotation, sc_vec3 p)
 {
-    sc_vec3 coxa =
-        v3_add(position, quat_rotate(rotation, v3_scale(c->model->legs[leg].coxa_body, c->scale)));
+    sc_vec3 coxa = coxa_in_view(c, env, leg, position, rotation);
     sc_vec3 d = v3_sub(p, coxa);
     double distance = v3_len(d), t;
     sc_vec3 n;
@@ -411,13 +428,30 @@ static int leg_reaches(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
     return result.error <= UNREACHABLE_SHARE * c->model->legs[leg].info.length * c->scale;
 }
 
-/* whether leg can stand on point, a surface with normal there: it faces the coxa, or turns away
-   from it by no more than FACING_SLACK foot radii (a leg wrapping round a pole; never the far side
-   of a wall thicker than that), lies within reach, and the leg's IK gets there */
-static int foothold_holds(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation,
-                          sc_vec3 coxa, sc_vec3 point, sc_vec3 normal)
+/* whether leg from coxa can turn its foot to point, a surface with normal there: the surface
+   faces the coxa, or turns away from it by no more than FACING_SLACK foot radii, or the leg wraps
+   round to it (its knee, WRAP_SHARE of its reach off the surface, in view of the coxa: round a
+   pole or a knot's tube, never to the far side of a wall) */
+static int turns_to(const sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 coxa,
+                    sc_vec3 point, sc_vec3 normal)
 {
-    return v3_dot(normal, v3_sub(coxa, point)) > -FACING_SLACK * c->foot_radius &&
+    if (v3_dot(normal, v3_sub(coxa, point)) > -FACING_SLACK * c->foot_radius)
+        return 1;
+    sc_vec3 knee = v3_madd(point, normal, WRAP_SHARE * c->model->legs[leg].reach * c->scale);
+    sc_vec3 d = v3_sub(knee, coxa);
+    double distance = v3_len(d), t;
+    sc_vec3 n;
+    return distance > 1e-12 &&
+           !sc_query_raycast(env->query, coxa, v3_scale(d, 1.0 / distance), distance, &t, &n);
+}
+
+/* whether leg can stand on point, a surface with normal there: the foot turns to it, it lies
+   within reach, and the leg's IK gets there */
+static int foothold_holds(const sc_creature *c, const sc_creature_env *env, int leg,
+                          sc_vec3 position, sc_quat rotation, sc_vec3 coxa, sc_vec3 point,
+                          sc_vec3 normal)
+{
+    return turns_to(c, env, leg, coxa, point, normal) &&
            v3_dist(point, coxa) <= 0.95 * c->model->legs[leg].reach * c->scale &&
            leg_reaches(c, leg, position, rotation, point, normal);
 }
@@ -431,8 +465,7 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
 {
     sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
     sc_vec3 forward = quat_rotate(rotation, v3(1, 0, 0));
-    sc_vec3 coxa =
-        v3_add(position, quat_rotate(rotation, v3_scale(c->model->legs[leg].coxa_body, c->scale)));
+    sc_vec3 coxa = coxa_in_view(c, env, leg, position, rotation);
     double reach = c->model->legs[leg].reach * c->scale;
     sc_vec3 from[9], dir[9];
     double length[9];
@@ -474,7 +507,7 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
         if (!sc_query_raycast(env->query, from[k], dir[k], length[k], &t, &n))
             continue;
         sc_vec3 hit = v3_madd(from[k], dir[k], t);
-        if (!foothold_holds(c, leg, position, rotation, coxa, hit, n))
+        if (!foothold_holds(c, env, leg, position, rotation, coxa, hit, n))
             continue;
         *point = hit;
         *normal = n;
@@ -491,7 +524,7 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
             if (!sc_query_raycast(env->query, probe, v3_scale(n, -1), 0.5 * reach, &s, &m))
                 continue;
             sc_vec3 high = v3_madd(probe, n, -s);
-            if (foothold_holds(c, leg, position, rotation, coxa, high, m)) {
+            if (foothold_holds(c, env, leg, position, rotation, coxa, high, m)) {
                 *point = high;
                 *normal = m;
                 break;
@@ -499,10 +532,11 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
         }
         return 1;
     }
-    /* no ray met a surface the leg can stand on: the surface nearest the landing point */
+    /* no ray met a surface the leg can stand on: the surface nearest the landing point (the
+       flank of a pole the landing lies beside) */
     sc_vec3 hit, n;
-    if (sc_query_nearest(env->query, landing, 0.5 * reach, &hit, &n) &&
-        foothold_holds(c, leg, position, rotation, coxa, hit, n)) {
+    if (sc_query_nearest(env->query, landing, reach, &hit, &n) &&
+        foothold_holds(c, env, leg, position, rotation, coxa, hit, n)) {
         *point = hit;
         *normal = n;
         return 1;
@@ -604,6 +638,7 @@ static void plan_bezier(sc_creature *c, const sc_creature_env *env, sc_leg_sim *
 static void take_off(const sc_creature_env *env, sc_leg_sim *sim, int hopping)
 {
     sim->elapsed = 0;
+    sim->phase = 0;
     sim->touched = 0;
     sim->cleared = 0;
     sim->slipping = 0;
@@ -715,7 +750,6 @@ static void start_hop(sc_creature *c, const sc_creature_env *env, int leg, sc_qu
     double swing = 0.5 * c->model->attributes.init_duration * c->time_scale;
     double pace = la->max_stride * c->scale / swing;
     sim->duration = fmax(SWING_FRAMES * env->frame_dt, bezier_length(sim) / pace);
-    sim->phase = 0;
     take_off(env, sim, 1);
 }
 
@@ -1218,7 +1252,7 @@ static int foot_touches(sc_creature *c, const sc_creature_env *env, int leg, sc_
     int prop, material;
     surface_at(env, *point, 2 * c->foot_radius, &prop, &material);
     return !too_steep(env, material, *normal) && may_anchor(c, env, *normal) &&
-           foothold_holds(c, leg, position, rotation, coxa, *point, *normal);
+           foothold_holds(c, env, leg, position, rotation, coxa, *point, *normal);
 }
 
 void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt)

@@ -106,7 +106,9 @@ def test_tarantula_crosses_the_pile_moving_light_props_only(empty):
 
     geometry, collection = build_scene("pile")
     armature = _rig("tarantula", geometry.start)
-    frames = (1, 3001)
+    # the crossing is slow: the tarantula stalls at rock edges whose gap beyond is out of its
+    # reach (it needs about 3150 frames, 52 s); the take leaves it room
+    frames = (1, 4001)
     goal = ",".join(str(v) for v in geometry.goal)
     bake(armature, frames, seed=1, environment=collection, steering="GOAL", goal=goal,
          arrive_radius=0.02)

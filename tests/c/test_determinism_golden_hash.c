@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xf27e1fb4bc7acdc8ULL},
-    {"Clang-Debug", 0xf27e1fb4bc7acdc8ULL},
+    {"GNU-Release", 0x01a96c986b0ea7adULL},
+    {"Clang-Debug", 0x01a96c986b0ea7adULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
