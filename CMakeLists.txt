@@ -67,6 +67,10 @@ foreach(test_source ${SCUTTLE_TESTS})
                              SCUTTLE_BUILD_KEY="${CMAKE_C_COMPILER_ID}-${CMAKE_BUILD_TYPE}")
   add_test(NAME ${test_name} COMMAND ${test_name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(${test_name} PROPERTIES ENVIRONMENT "SCUTTLE_ROOT=${CMAKE_SOURCE_DIR}")
+  # test_open_*: acceptance tests not met yet, run and reported by label, never gating
+  if(test_name MATCHES "^test_open_")
+    set_tests_properties(${test_name} PROPERTIES LABELS open)
+  endif()
 endforeach()
 
 # benchmarks: built, never run as tests
