@@ -374,35 +374,39 @@ static void leg_parent(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
     *parent_rot = quat_mul(root_rotation, quat_mul(root_inverse, m->rest_world_rot[parent]));
 }
 
-/* the coxa of leg with the body at position and rotation or, when a surface lies between the
-   body's centre and it (a body rolled against a pole), the last point before that surface in
-   view of the centre: rays cast from inside a solid would find its inner faces */
+/* the share of the way d from from that lies in view of from: 1, or up to a foot radius short of
+   the first surface on the way (never behind a surface, inside a solid) */
+static double share_in_view(const sc_creature *c, const sc_creature_env *env, sc_vec3 from,
+                            sc_vec3 d)
+{
+    double distance = v3_len(d), t;
+    sc_vec3 n;
+    if (distance > 1e-12 &&
+        sc_query_raycast(env->query, from, v3_scale(d, 1.0 / distance), distance, &t, &n) &&
+        v3_dot(n, d) < 0)
+        return fmax(0.0, t - c->foot_radius) / distance;
+    return 1.0;
+}
+
+/* the coxa of leg with the body at position and rotation, short of any surface between the
+   body's centre and it (a body rolled against a pole): rays cast from inside a solid would find
+   its inner faces */
 static sc_vec3 coxa_in_view(const sc_creature *c, const sc_creature_env *env, int leg,
                             sc_vec3 position, sc_quat rotation)
 {
     sc_vec3 out = quat_rotate(rotation, v3_scale(c->model->legs[leg].coxa_body, c->scale));
-    double distance = v3_len(out), t;
-    sc_vec3 n;
-    if (distance > 1e-12 &&
-        sc_query_raycast(env->query, position, v3_scale(out, 1.0 / distance), distance, &t, &n))
-        return v3_madd(position, out, fmax(0.0, t - c->foot_radius) / distance);
-    return v3_add(position, out);
+    return v3_madd(position, out, share_in_view(c, env, position, out));
 }
 
 /* p, or where the line from the coxa toward it first meets a surface: a foot point seen from
-   the coxa, never behind a surface (inside a solid) */
+   the coxa */
 static sc_vec3 in_view_of_coxa(const sc_creature *c, const sc_creature_env *env, int leg,
                                sc_vec3 position, sc_quat rotation, sc_vec3 p)
 {
     sc_vec3 coxa = coxa_in_view(c, env, leg, position, rotation);
     sc_vec3 d = v3_sub(p, coxa);
-    double distance = v3_len(d), t;
-    sc_vec3 n;
-    if (distance > 1e-12 &&
-        sc_query_raycast(env->query, coxa, v3_scale(d, 1.0 / distance), distance, &t, &n) &&
-        v3_dot(n, d) < 0)
-        return v3_madd(coxa, d, fmax(0.0, t - c->foot_radius) / distance);
-    return p;
+    double share = share_in_view(c, env, coxa, d);
+    return share < 1.0 ? v3_madd(coxa, d, share) : p;
 }
 
 /* whether leg, with the body at position and rotation, can put its foot on point within its
