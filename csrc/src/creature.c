@@ -432,21 +432,28 @@ static int leg_reaches(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
     return result.error <= UNREACHABLE_SHARE * c->model->legs[leg].info.length * c->scale;
 }
 
+/* whether no surface lies on the straight way from from to to */
+static int sees(const sc_creature_env *env, sc_vec3 from, sc_vec3 to)
+{
+    sc_vec3 d = v3_sub(to, from), n;
+    double distance = v3_len(d), t;
+    return distance > 1e-12 &&
+           !sc_query_raycast(env->query, from, v3_scale(d, 1.0 / distance), distance, &t, &n);
+}
+
 /* whether leg from coxa can turn its foot to point, a surface with normal there: the surface
-   faces the coxa, or turns away from it by no more than FACING_SLACK foot radii, or the leg wraps
-   round to it (its knee, WRAP_SHARE of its reach off the surface, in view of the coxa: round a
-   pole or a knot's tube, never to the far side of a wall) */
+   faces the coxa, or turns away from it by no more than FACING_SLACK foot radii, and the coxa
+   sees the foot's centre on it (never the inner face of a pole's far side, seen through its near
+   side); or the leg wraps round to it (its knee, WRAP_SHARE of its reach off the surface, in
+   view of the coxa: round a pole or a knot's tube, never to the far side of a wall) */
 static int turns_to(const sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 coxa,
                     sc_vec3 point, sc_vec3 normal)
 {
-    if (v3_dot(normal, v3_sub(coxa, point)) > -FACING_SLACK * c->foot_radius)
+    if (v3_dot(normal, v3_sub(coxa, point)) > -FACING_SLACK * c->foot_radius &&
+        sees(env, coxa, v3_madd(point, normal, c->foot_radius)))
         return 1;
-    sc_vec3 knee = v3_madd(point, normal, WRAP_SHARE * c->model->legs[leg].reach * c->scale);
-    sc_vec3 d = v3_sub(knee, coxa);
-    double distance = v3_len(d), t;
-    sc_vec3 n;
-    return distance > 1e-12 &&
-           !sc_query_raycast(env->query, coxa, v3_scale(d, 1.0 / distance), distance, &t, &n);
+    return sees(env, coxa,
+                v3_madd(point, normal, WRAP_SHARE * c->model->legs[leg].reach * c->scale));
 }
 
 /* whether leg can stand on point, a surface with normal there: the foot turns to it, it lies

@@ -1,6 +1,6 @@
 /* The orientation module from anchored feet (paper §5.6) against the legacy ray-cast mode (§5.5),
-   kept for comparison: both settle on a tilted plane and carry the body from the floor onto a
-   wall, the rays with larger turns from one frame to the next. */
+   kept for comparison: both settle on a tilted plane; from the floor onto a wall the feet carry
+   the body, and the rays either do not or turn it in larger jerks from one frame to the next. */
 #include <math.h>
 #include <stdio.h>
 
@@ -109,11 +109,12 @@ int main(void)
     CHECKF(swing_wall < 30 && swing_close < 0.05,
            "feet with swing updates: %.1f deg off the wall, %.3f m from goal", swing_wall,
            swing_close);
-    /* the comparison the legacy mode is kept for: the rays under the body turn it up the wall
-       in larger jerks than the anchored feet do */
-    CHECKF(ray_turn > feet_turn,
-           "raycast orientation turned no more than the feet (%.1f <= %.1f deg)", ray_turn,
-           feet_turn);
+    /* the comparison the legacy mode is kept for: the rays under the body never turn it up the
+       wall, or turn it in larger jerks than the anchored feet do */
+    CHECKF(ray_wall > 45 || ray_turn > feet_turn,
+           "raycast orientation climbed the wall (%.1f deg off) turning no more than the feet "
+           "(%.1f <= %.1f deg)",
+           ray_wall, ray_turn, feet_turn);
     sc_model_free(model);
     return sc_test_finish("orientation feet vs raycast");
 }

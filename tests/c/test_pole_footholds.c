@@ -1,8 +1,7 @@
-/* Open acceptance test (labelled "open": reported, not gating). A huntsman at a thin pole (3 cm
-   across, thinner than its stance), seen from the step outputs: some feet anchor on the pole,
-   every one of them on its outside, and no target node goes inside it. Not met yet: a front
-   foot that passes through the pole's near side as the body arrives (frame 57) anchors on the
-   inner face of its far side, which faces the coxa through the near side. */
+/* A huntsman at a thin pole (3 cm across, thinner than its stance), seen from the step outputs:
+   some feet anchor on the pole, every one of them on its outside, and no target node goes inside
+   it (a front foot that passed through the near side once anchored on the inner face of the far
+   side, which faces the coxa through the near side). */
 #include <math.h>
 #include <stdio.h>
 
