@@ -1241,7 +1241,7 @@ static int may_land(const sc_leg_sim *sim, const sc_creature_env *env)
    there, rather than be dragged along it while its node is elsewhere; the surface point goes to
    *point and its normal to *normal. Each pose is checked once */
 static int foot_touches(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 position,
-                        sc_quat rotation, sc_vec3 coxa, sc_vec3 *point, sc_vec3 *normal)
+                        sc_quat rotation, sc_vec3 *point, sc_vec3 *normal)
 {
     sc_leg_sim *sim = &c->legs[leg];
     if (!sim->reached_fresh)
@@ -1263,7 +1263,8 @@ static int foot_touches(sc_creature *c, const sc_creature_env *env, int leg, sc_
     int prop, material;
     surface_at(env, *point, 2 * c->foot_radius, &prop, &material);
     return !too_steep(env, material, *normal) && may_anchor(c, env, *normal) &&
-           foothold_holds(c, env, leg, position, rotation, coxa, *point, *normal);
+           foothold_holds(c, env, leg, position, rotation,
+                          coxa_in_view(c, env, leg, position, rotation), *point, *normal);
 }
 
 void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt)
@@ -1295,7 +1296,7 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
         }
         sc_vec3 now = sc_physics_position(env->physics, sim->body);
         sc_vec3 point, normal;
-        if (foot_touches(c, env, i, position, rotation, coxa, &point, &normal)) {
+        if (foot_touches(c, env, i, position, rotation, &point, &normal)) {
             /* anchoring on contact of the foot itself (foot_touches) */
             anchor(c, env, i, point, normal);
             orient = 1;

@@ -14,8 +14,8 @@ static double angle_deg(sc_vec3 a, sc_vec3 b)
     return acos(fmax(-1.0, fmin(1.0, c))) * 180 / 3.14159265358979323846;
 }
 
-/* the body's up after a walk of frames toward goal; *closest gets the closest approach and
- *turn the largest turn of the up axis between two frames, in degrees */
+/* the body's up after a walk of frames toward goal; the closest approach goes to *closest, and
+   the largest turn of the up axis between two frames, in degrees, to *turn */
 static sc_vec3 walk(sc_model *model, const test_mesh *mesh, sc_orient_mode mode, double swing_rate,
                     sc_vec3 goal, int frames, double *closest, double *turn)
 {
