@@ -388,11 +388,8 @@ static double share_in_view(const sc_creature *c, const sc_creature_env *env, sc
     return 1.0;
 }
 
-/* the coxa of leg with the body at position and rotation, short of any surface between the
-   body's centre and it (a body rolled against a pole): rays cast from inside a solid would find
-   its inner faces */
-static sc_vec3 coxa_in_view(const sc_creature *c, const sc_creature_env *env, int leg,
-                            sc_vec3 position, sc_quat rotation)
+sc_vec3 sc_creature_coxa_in_view(const sc_creature *c, const sc_creature_env *env, int leg,
+                                 sc_vec3 position, sc_quat rotation)
 {
     sc_vec3 out = quat_rotate(rotation, v3_scale(c->model->legs[leg].coxa_body, c->scale));
     return v3_madd(position, out, share_in_view(c, env, position, out));
@@ -403,7 +400,7 @@ static sc_vec3 coxa_in_view(const sc_creature *c, const sc_creature_env *env, in
 static sc_vec3 in_view_of_coxa(const sc_creature *c, const sc_creature_env *env, int leg,
                                sc_vec3 position, sc_quat rotation, sc_vec3 p)
 {
-    sc_vec3 coxa = coxa_in_view(c, env, leg, position, rotation);
+    sc_vec3 coxa = sc_creature_coxa_in_view(c, env, leg, position, rotation);
     sc_vec3 d = v3_sub(p, coxa);
     double share = share_in_view(c, env, coxa, d);
     return share < 1.0 ? v3_madd(coxa, d, share) : p;
@@ -476,7 +473,7 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
 {
     sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
     sc_vec3 forward = quat_rotate(rotation, v3(1, 0, 0));
-    sc_vec3 coxa = coxa_in_view(c, env, leg, position, rotation);
+    sc_vec3 coxa = sc_creature_coxa_in_view(c, env, leg, position, rotation);
     double reach = c->model->legs[leg].reach * c->scale;
     sc_vec3 from[9], dir[9];
     double length[9];
@@ -1264,7 +1261,8 @@ static int foot_touches(sc_creature *c, const sc_creature_env *env, int leg, sc_
     surface_at(env, *point, 2 * c->foot_radius, &prop, &material);
     return !too_steep(env, material, *normal) && may_anchor(c, env, *normal) &&
            foothold_holds(c, env, leg, position, rotation,
-                          coxa_in_view(c, env, leg, position, rotation), *point, *normal);
+                          sc_creature_coxa_in_view(c, env, leg, position, rotation), *point,
+                          *normal);
 }
 
 void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt)

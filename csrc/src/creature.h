@@ -165,6 +165,12 @@ int sc_reflex_search(sc_creature *c, const sc_creature_env *env, int leg, sc_vec
 /* stance reflex: whether an idle leg is far enough from its rest place to step (reflex.c) */
 int sc_reflex_stance(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation);
 
+/* the coxa of leg with the body at position and rotation, short of any surface between the
+   body's centre and it (a body rolled against a pole): rays cast from inside a solid would find
+   its inner faces */
+sc_vec3 sc_creature_coxa_in_view(const sc_creature *c, const sc_creature_env *env, int leg,
+                                 sc_vec3 position, sc_quat rotation);
+
 /* a uniform random number in [0, 1) from the creature's own stream */
 double sc_creature_random(sc_creature *c);
 

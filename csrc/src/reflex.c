@@ -41,7 +41,7 @@ int sc_reflex_search(sc_creature *c, const sc_creature_env *env, int leg_index, 
     sc_vec3 centre = sc_physics_position(env->physics, sim->body);
     sc_vec3 probe = v3_add(centre, v3_add(v3_scale(forward, radius * cos(angle)),
                                           v3_scale(side, radius * sin(angle))));
-    sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(leg->coxa_body, c->scale)));
+    sc_vec3 coxa = sc_creature_coxa_in_view(c, env, leg_index, position, rotation);
     double reach = 0.95 * leg->reach * c->scale;
     /* the nearest surface within the ring's radius (a wall or the face below an edge), then the
        ground under the probe, looked for from a little above it */
