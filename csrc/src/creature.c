@@ -382,8 +382,7 @@ static double share_in_view(const sc_creature *c, const sc_creature_env *env, sc
     double distance = v3_len(d), t;
     sc_vec3 n;
     if (distance > 1e-12 &&
-        sc_query_raycast(env->query, from, v3_scale(d, 1.0 / distance), distance, &t, &n) &&
-        v3_dot(n, d) < 0)
+        sc_query_raycast(env->query, from, v3_scale(d, 1.0 / distance), distance, &t, &n))
         return fmax(0.0, t - c->foot_radius) / distance;
     return 1.0;
 }
@@ -430,12 +429,9 @@ static int leg_reaches(const sc_creature *c, int leg, sc_vec3 position, sc_quat 
 }
 
 /* whether no surface lies on the straight way from from to to */
-static int sees(const sc_creature_env *env, sc_vec3 from, sc_vec3 to)
+static int sees(const sc_creature *c, const sc_creature_env *env, sc_vec3 from, sc_vec3 to)
 {
-    sc_vec3 d = v3_sub(to, from), n;
-    double distance = v3_len(d), t;
-    return distance > 1e-12 &&
-           !sc_query_raycast(env->query, from, v3_scale(d, 1.0 / distance), distance, &t, &n);
+    return share_in_view(c, env, from, v3_sub(to, from)) >= 1.0;
 }
 
 /* whether leg from coxa can turn its foot to point, a surface with normal there: the surface
@@ -447,9 +443,9 @@ static int turns_to(const sc_creature *c, const sc_creature_env *env, int leg, s
                     sc_vec3 point, sc_vec3 normal)
 {
     if (v3_dot(normal, v3_sub(coxa, point)) > -FACING_SLACK * c->foot_radius &&
-        sees(env, coxa, v3_madd(point, normal, c->foot_radius)))
+        sees(c, env, coxa, v3_madd(point, normal, c->foot_radius)))
         return 1;
-    return sees(env, coxa,
+    return sees(c, env, coxa,
                 v3_madd(point, normal, WRAP_SHARE * c->model->legs[leg].reach * c->scale));
 }
 
