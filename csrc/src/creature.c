@@ -1151,9 +1151,10 @@ static int waited(const sc_leg_sim *sim, const sc_creature_env *env, double fram
     return sim->touched && sim->touch_wait >= frames * env->frame_dt - 1e-12;
 }
 
-/* whether a foot can plant on point from where the leg holds it: its IK gets there, and while
-   bounded, without a joint turning faster than MAX_JOINT_STEP (unbounded, from no farther than
-   SNAP_SHARE foot radii) */
+/* whether a foot can plant on point from where the leg holds it: from within two foot radii;
+   from farther, if it comes from the air, when its IK gets there, and while bounded, without a
+   joint turning faster than MAX_JOINT_STEP (unbounded, from no farther than SNAP_SHARE foot
+   radii) */
 static int foot_can_plant(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation,
                           sc_vec3 point, sc_vec3 normal, int bounded)
 {
@@ -1161,6 +1162,10 @@ static int foot_can_plant(const sc_creature *c, int leg, sc_vec3 position, sc_qu
     double away = v3_dist(sim->reached, point);
     if (away <= 2 * c->foot_radius)
         return 1;
+    /* a foot resting against a surface (its last pose within CLEAR_SHARE of it) would slide
+       along it to a foothold farther off: it hops there instead, or comes down onto it */
+    if (sim->clearance < CLEAR_SHARE * c->foot_radius)
+        return 0;
     if (!bounded && away > SNAP_SHARE * c->foot_radius)
         return 0;
     /* the answer nearest the leg's pose, from that pose alone */

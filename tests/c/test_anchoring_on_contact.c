@@ -50,8 +50,9 @@ int main(void)
             if (states[l] == SC_LEG_STANCE && previous[l] == SC_LEG_SWING) {
                 strikes++;
                 /* the strike lands just after half the path (one that let go a little above
-                   the ground lands a few substeps later) */
-                strikes_at_half += phases[l] >= 0.5 - 1e-9 && phases[l] <= 0.56;
+                   the ground lands a few substeps later, and a foot that lags its node along
+                   the ground comes down onto it from above, a few frames later) */
+                strikes_at_half += phases[l] >= 0.5 - 1e-9 && phases[l] <= 0.62;
                 lowest = fmin(lowest, phases[l]);
                 highest = fmax(highest, phases[l]);
                 off_ground += fabs(contacts[3 * l + 2]) > 1e-5;
