@@ -79,6 +79,12 @@
 /* farther round a convex surface, a leg reaches a foothold when its knee, this share of the leg's
    reach off the foothold along its normal, is in view of the coxa */
 #define WRAP_SHARE 0.3
+/* a leg that has just planted and would snap to the pose that holds its foot settles onto its
+   foothold instead, turning no faster than a leg in the air, where such a pose keeps its foot
+   within SETTLE_SHARE foot radii of it (within the release distance while its leg is one of the
+   half that must stay planted), for SETTLE_FRAMES frames at most */
+#define SETTLE_SHARE 2.0
+#define SETTLE_FRAMES 3
 /* the most frames in a row a planted leg holds the body back (solve_pose) */
 #define HOLD_BACK_FRAMES 6
 /* the fewest animation frames a swing spans */
@@ -1790,6 +1796,7 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         double lift = fmin(along, c->model->attributes.legs[i].max_height * c->scale);
         target = v3_madd(sim->touch_point, sim->touch_normal, lift);
     }
+    c->legs[i].settling = 0;
     /* a swinging foot is only asked for what the leg can reach */
     if (c->legs[i].state != SC_LEG_STANCE) {
         sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(leg->coxa_body, c->scale)));
@@ -1886,7 +1893,8 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
        rather than snap. A leg planted before this frame whose answer jumped (it flipped to
        another bend at the edge of its reach) takes the turn it may; where that no longer holds
        its foot it lets go and steps (solve_pose), as long as half the feet stay planted. A leg
-       that has just planted takes the pose that holds its foot */
+       that has just planted settles onto its foothold where it can, else takes the pose that
+       holds its foot */
     double limited[SC_MAX_LEG_JOINTS];
     sc_vec3 limited_end;
     int may_release = (anchored_count(c) - letting_go - 1) * 2 >= c->model->leg_count;
@@ -1897,6 +1905,18 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         memcpy(angles, limited, sizeof(double) * (size_t)leg->info.joint_count);
         result.end = limited_end;
         result.error = v3_dist(limited_end, target);
+    } else if (planted && c->legs[i].just_planted && largest_turn(c, i, angles) > MAX_JOINT_STEP) {
+        int clear;
+        bounded_pose(c, env, i, &parent_pos, &parent_rot, target, &def.floor_point,
+                     &def.floor_normal, c->legs[i].previous_angles, limited, &limited_end, &clear);
+        double within = may_release ? SETTLE_SHARE * c->foot_radius
+                                    : RELEASE_SHARE * leg->info.length * c->scale;
+        if (clear && v3_dist(limited_end, target) <= within) {
+            memcpy(angles, limited, sizeof(double) * (size_t)leg->info.joint_count);
+            result.end = limited_end;
+            result.error = v3_dist(limited_end, target);
+            c->legs[i].settling = 1;
+        }
     }
     /* a foot in the air keeps clear of the surfaces it passes, and is never left inside one */
     c->legs[i].clearance = 0;
@@ -1945,7 +1965,7 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
     int unholdable = 0, holding_back = 0;
     for (int i = 0; i < n; i++) {
         error[i] = solve_leg(c, env, i, position, rotation, unholdable);
-        unholdable += c->legs[i].state == SC_LEG_STANCE &&
+        unholdable += c->legs[i].state == SC_LEG_STANCE && !c->legs[i].settling &&
                       error[i] > RELEASE_SHARE * m->legs[i].info.length * c->scale;
         holding_back += c->legs[i].holds_back;
     }
@@ -1979,7 +1999,7 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
                 error[i] = solve_leg_again(c, env, i, position, rotation, unholdable, angles[i],
                                            previous[i]);
             }
-            unholdable += c->legs[i].state == SC_LEG_STANCE &&
+            unholdable += c->legs[i].state == SC_LEG_STANCE && !c->legs[i].settling &&
                           error[i] > RELEASE_SHARE * m->legs[i].info.length * c->scale;
         }
     }
@@ -1989,9 +2009,10 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
     for (int i = 0; i < n; i++) {
         const sc_model_leg *leg = &m->legs[i];
         /* limb integrity: a planted foot the leg can no longer hold lets go where it is and
-           steps again rather than slide, as long as half the feet stay planted */
-        if (c->legs[i].state == SC_LEG_STANCE &&
-            error[i] > RELEASE_SHARE * leg->info.length * c->scale &&
+           steps again rather than slide, as long as half the feet stay planted (one settling
+           onto its foothold is not let go) */
+        int holds = error[i] <= RELEASE_SHARE * leg->info.length * c->scale;
+        if (c->legs[i].state == SC_LEG_STANCE && !c->legs[i].settling && !holds &&
             (anchored_count(c) - 1) * 2 >= n) {
             sc_vec3 end = in_view_of_coxa(c, env, i, position, rotation,
                                           v3_sub(c->legs[i].contact, c->legs[i].shortfall));
@@ -2004,7 +2025,10 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
                stance's (which may press the foot into the surface it could not hold) */
             solve_leg_again(c, env, i, position, rotation, 0, angles[i], previous[i]);
         }
-        c->legs[i].just_planted = 0;
+        /* a leg settling onto its foothold goes on settling until its foot holds */
+        int settles = c->legs[i].state == SC_LEG_STANCE && c->legs[i].settling && !holds &&
+                      c->legs[i].just_planted < SETTLE_FRAMES;
+        c->legs[i].just_planted = settles ? c->legs[i].just_planted + 1 : 0;
         if (c->legs[i].state != SC_LEG_STANCE &&
             c->legs[i].clearance >= LIFT_SHARE * c->foot_radius)
             c->legs[i].cleared = 1;

@@ -40,7 +40,9 @@ typedef struct sc_leg_sim {
     double clearance;  /* how far the last pose put the foot off the surfaces (negative: behind
                           a face; 0 while planted) */
     double touch_wait; /* seconds resting there so far */
-    int just_planted;  /* anchored since the last pose was solved */
+    int just_planted;  /* anchored since the last pose was solved, or settling onto its foothold
+                          since then: the frames so far (0 once it no longer settles) */
+    int settling;      /* the last pose was a settling one, short of the foothold */
     sc_vec3 touch_point, touch_normal;
     int search_probe; /* search reflex: probes tried so far */
     int hopping;      /* the swing is a search's hop to a surface it found */

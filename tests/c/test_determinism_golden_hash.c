@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x60a759467346fd89ULL},
-    {"Clang-Debug", 0x60a759467346fd89ULL},
+    {"GNU-Release", 0x80c35f9cc81481a2ULL},
+    {"Clang-Debug", 0x80c35f9cc81481a2ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
