@@ -236,7 +236,7 @@ static double walk_depth_of(int stairs, const double *p)
 
 walk_metrics test_walk(sc_model *model, int stairs, sc_vec3 goal, double heading_deg)
 {
-    walk_metrics result = {0, 0, 0, 99, 0, -1};
+    walk_metrics result = {0, 0, 0, 99, 0, -1, 0};
     test_mesh mesh = stairs ? test_stairs() : test_flat_ground(5);
     sc_world *world = test_world(&mesh, 4);
     test_mesh_free(&mesh);
@@ -262,6 +262,7 @@ walk_metrics test_walk(sc_model *model, int stairs, sc_vec3 goal, double heading
     int bones = sc_model_bone_count(model), legs = sc_model_leg_count(model);
     double *rotations = malloc(sizeof(double) * 4 * (size_t)bones);
     double *positions = malloc(sizeof(double) * 3 * (size_t)bones);
+    double *previous_rotations = malloc(sizeof(double) * 4 * (size_t)bones);
     int32_t states[SC_MAX_LEGS], previous_states[SC_MAX_LEGS];
     double anchored_at[SC_MAX_LEGS][3];
     sc_leg_info info[SC_MAX_LEGS];
@@ -290,6 +291,15 @@ walk_metrics test_walk(sc_model *model, int stairs, sc_vec3 goal, double heading
         for (int i = 0; i < 4 * bones; i++)
             finite &= isfinite(rotations[i]);
         result.non_finite += !finite;
+        /* each bone's turn since the last frame: the angle of the rotation between the two */
+        for (int b = 0; f > 0 && b < bones; b++) {
+            const double *q = rotations + 4 * b, *p = previous_rotations + 4 * b;
+            double dot = fabs(q[0] * p[0] + q[1] * p[1] + q[2] * p[2] + q[3] * p[3]);
+            double turn = 2.0 * acos(fmin(1.0, dot)) * 180.0 / acos(-1.0);
+            if (turn > result.largest_turn)
+                result.largest_turn = turn;
+        }
+        memcpy(previous_rotations, rotations, sizeof(double) * 4 * (size_t)bones);
 
         int anchored = 0;
         for (int l = 0; l < legs; l++) {
@@ -331,6 +341,7 @@ walk_metrics test_walk(sc_model *model, int stairs, sc_vec3 goal, double heading
     }
     free(rotations);
     free(positions);
+    free(previous_rotations);
     sc_world_free(world);
     return result;
 }
@@ -338,9 +349,10 @@ walk_metrics test_walk(sc_model *model, int stairs, sc_vec3 goal, double heading
 void test_check_walk(const char *name, walk_metrics m, int legs)
 {
     printf("%-8s reached at frame %4d, final distance %.3f m, worst anchored slip %.3f mm, "
-           "deepest leg point %.3f mm, fewest anchored %d/%d, non-finite frames %d\n",
+           "deepest leg point %.3f mm, fewest anchored %d/%d, non-finite frames %d, "
+           "largest bone turn %.1f deg\n",
            name, m.reached_frame, m.final_distance, m.worst_slip * 1e3, m.worst_depth * 1e3,
-           m.fewest_anchored, legs, m.non_finite);
+           m.fewest_anchored, legs, m.non_finite, m.largest_turn);
     CHECKF(m.reached_frame >= 0, "%s: goal not reached (%.3f m away at the end)", name,
            m.final_distance);
     CHECKF(m.worst_slip <= 1e-3, "%s: an anchored foot moved %.3f mm", name, m.worst_slip * 1e3);
@@ -348,6 +360,8 @@ void test_check_walk(const char *name, walk_metrics m, int legs)
            m.worst_depth * 1e3);
     CHECKF(m.fewest_anchored * 2 >= legs, "%s: only %d feet anchored", name, m.fewest_anchored);
     CHECKF(m.non_finite == 0, "%s: %d frames with non-finite output", name, m.non_finite);
+    CHECKF(m.largest_turn <= 30.0, "%s: a bone turned %.1f degrees in one frame", name,
+           m.largest_turn);
 }
 
 /* material scenes: a pane of one material rising from a floor */

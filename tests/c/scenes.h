@@ -72,13 +72,15 @@ typedef struct walk_metrics {
     int fewest_anchored;   /* fewest feet in stance at any frame */
     int non_finite;        /* frames with a NaN or infinity in the outputs */
     int reached_frame;     /* first frame within 0.1 m of the goal, or -1 */
+    double largest_turn;   /* largest turn of any bone between two frames, degrees */
 } walk_metrics;
 
 /** Walks model for 10 s at 60 Hz toward goal on flat ground or the staircase, starting at
     heading_deg, measuring as it goes. */
 walk_metrics test_walk(sc_model *model, int stairs, sc_vec3 goal, double heading_deg);
 
-/** Prints the metrics and checks them: goal reached, slip <= 1 mm, depth <= 2 mm, half anchored. */
+/** Prints the metrics and checks them: goal reached, slip <= 1 mm, depth <= 2 mm, half anchored,
+    no bone turning more than 30 degrees between two frames. */
 void test_check_walk(const char *name, walk_metrics m, int legs);
 
 #include "scuttle/material.h"
