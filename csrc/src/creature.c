@@ -1893,8 +1893,8 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
        rather than snap. A leg planted before this frame whose answer jumped (it flipped to
        another bend at the edge of its reach) takes the turn it may; where that no longer holds
        its foot it lets go and steps (solve_pose), as long as half the feet stay planted. A leg
-       that has just planted settles onto its foothold where it can, else takes the pose that
-       holds its foot */
+       that has just planted settles onto its foothold where it can (not in the first pose,
+       which has none to turn from), else takes the pose that holds its foot */
     double limited[SC_MAX_LEG_JOINTS];
     sc_vec3 limited_end;
     int may_release = (anchored_count(c) - letting_go - 1) * 2 >= c->model->leg_count;
@@ -1905,7 +1905,8 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         memcpy(angles, limited, sizeof(double) * (size_t)leg->info.joint_count);
         result.end = limited_end;
         result.error = v3_dist(limited_end, target);
-    } else if (planted && c->legs[i].just_planted && largest_turn(c, i, angles) > MAX_JOINT_STEP) {
+    } else if (planted && c->legs[i].just_planted && c->settled &&
+               largest_turn(c, i, angles) > MAX_JOINT_STEP) {
         int clear;
         bounded_pose(c, env, i, &parent_pos, &parent_rot, target, &def.floor_point,
                      &def.floor_normal, c->legs[i].previous_angles, limited, &limited_end, &clear);
