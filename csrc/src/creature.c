@@ -81,8 +81,8 @@
 #define WRAP_SHARE 0.3
 /* a leg that has just planted and would snap to the pose that holds its foot settles onto its
    foothold instead, turning no faster than a leg in the air, where such a pose keeps its foot
-   within SETTLE_SHARE foot radii of it (within the release distance while its leg is one of the
-   half that must stay planted), for SETTLE_FRAMES frames at most */
+   within SETTLE_SHARE foot radii of it (and on its surface while its leg is one of the half that
+   must stay planted), for SETTLE_FRAMES frames at most */
 #define SETTLE_SHARE 2.0
 #define SETTLE_FRAMES 3
 /* the most frames in a row a planted leg holds the body back (solve_pose) */
@@ -1910,9 +1910,14 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         int clear;
         bounded_pose(c, env, i, &parent_pos, &parent_rot, target, &def.floor_point,
                      &def.floor_normal, c->legs[i].previous_angles, limited, &limited_end, &clear);
-        double within = may_release ? SETTLE_SHARE * c->foot_radius
-                                    : RELEASE_SHARE * leg->info.length * c->scale;
-        if (clear && v3_dist(limited_end, target) <= within) {
+        /* short of the foothold by SETTLE_SHARE at most, and on its surface (within the
+           release distance of its plane) while the leg is one of the half that must stay
+           planted, so that the feet seen planted never fall below half */
+        sc_vec3 short_of = v3_sub(limited_end, target);
+        double release = RELEASE_SHARE * leg->info.length * c->scale;
+        int near = v3_len(short_of) <= SETTLE_SHARE * c->foot_radius &&
+                   (may_release || fabs(v3_dot(short_of, def.floor_normal)) <= release);
+        if (clear && near) {
             memcpy(angles, limited, sizeof(double) * (size_t)leg->info.joint_count);
             result.end = limited_end;
             result.error = v3_dist(limited_end, target);
