@@ -1151,6 +1151,20 @@ static int sweep(const sc_creature *c, const sc_creature_env *env, sc_vec3 a, sc
     return 0;
 }
 
+/* how far off its contact IK may leave a planted foot before the leg lets go of it */
+static double release_distance(const sc_creature *c, int leg)
+{
+    return RELEASE_SHARE * c->model->legs[leg].info.length * c->scale;
+}
+
+/* whether planted leg's pose, with error, no longer holds its foot (one settling onto its
+   foothold is not yet expected to) */
+static int loses_hold(const sc_creature *c, int leg, double error)
+{
+    return c->legs[leg].state == SC_LEG_STANCE && !c->legs[leg].settling &&
+           error > release_distance(c, leg);
+}
+
 /* whether a foot's target node has waited frames animation frames on a surface for the foot */
 static int waited(const sc_leg_sim *sim, const sc_creature_env *env, double frames)
 {
@@ -1189,7 +1203,7 @@ static int foot_can_plant(const sc_creature *c, int leg, sc_vec3 position, sc_qu
     sc_ik_result result;
     sc_ik_solve_leg(c->model, leg, &parent_pos, &parent_rot, c->scale, &point, &def, angles,
                     &result);
-    if (result.error > RELEASE_SHARE * ml->info.length * c->scale)
+    if (result.error > release_distance(c, leg))
         return 0;
     for (int j = 0; bounded && j < ml->info.joint_count; j++)
         if (fabs(angles[j] - sim->angles[j]) > MAX_JOINT_STEP)
@@ -1834,8 +1848,7 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     sc_ik_result result;
     sc_ik_solve_leg(c->model, i, &parent_pos, &parent_rot, c->scale, &target, &def, angles,
                     &result);
-    if (c->legs[i].state == SC_LEG_STANCE &&
-        result.error > RELEASE_SHARE * leg->info.length * c->scale) {
+    if (c->legs[i].state == SC_LEG_STANCE && result.error > release_distance(c, i)) {
         double jumped[SC_MAX_LEG_JOINTS];
         memcpy(jumped, start_angles, sizeof jumped);
         sc_ik_def any = def;
@@ -1867,9 +1880,8 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
                             retry, &again);
             count = sc_ik_result_points(c->model, i, &parent_pos, &parent_rot, c->scale, &again,
                                         points);
-            int holds =
-                c->legs[i].state != SC_LEG_STANCE ||
-                again.error <= fmax(result.error, RELEASE_SHARE * leg->info.length * c->scale);
+            int holds = c->legs[i].state != SC_LEG_STANCE ||
+                        again.error <= fmax(result.error, release_distance(c, i));
             if (holds && !segments_enter_surface(c, env, points, count, &hit, &hit_normal)) {
                 memcpy(angles, retry, sizeof retry);
                 result = again;
@@ -1914,9 +1926,9 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
            release distance of its plane) while the leg is one of the half that must stay
            planted, so that the feet seen planted never fall below half */
         sc_vec3 short_of = v3_sub(limited_end, target);
-        double release = RELEASE_SHARE * leg->info.length * c->scale;
-        int near = v3_len(short_of) <= SETTLE_SHARE * c->foot_radius &&
-                   (may_release || fabs(v3_dot(short_of, def.floor_normal)) <= release);
+        int near =
+            v3_len(short_of) <= SETTLE_SHARE * c->foot_radius &&
+            (may_release || fabs(v3_dot(short_of, def.floor_normal)) <= release_distance(c, i));
         if (clear && near) {
             memcpy(angles, limited, sizeof(double) * (size_t)leg->info.joint_count);
             result.end = limited_end;
@@ -1971,8 +1983,7 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
     int unholdable = 0, holding_back = 0;
     for (int i = 0; i < n; i++) {
         error[i] = solve_leg(c, env, i, position, rotation, unholdable);
-        unholdable += c->legs[i].state == SC_LEG_STANCE && !c->legs[i].settling &&
-                      error[i] > RELEASE_SHARE * m->legs[i].info.length * c->scale;
+        unholdable += loses_hold(c, i, error[i]);
         holding_back += c->legs[i].holds_back;
     }
     /* limb integrity: a body that moved where planted feet can neither be held nor let go (fewer
@@ -2005,8 +2016,7 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
                 error[i] = solve_leg_again(c, env, i, position, rotation, unholdable, angles[i],
                                            previous[i]);
             }
-            unholdable += c->legs[i].state == SC_LEG_STANCE && !c->legs[i].settling &&
-                          error[i] > RELEASE_SHARE * m->legs[i].info.length * c->scale;
+            unholdable += loses_hold(c, i, error[i]);
         }
     }
     c->settled = 1;
@@ -2017,9 +2027,7 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
         /* limb integrity: a planted foot the leg can no longer hold lets go where it is and
            steps again rather than slide, as long as half the feet stay planted (one settling
            onto its foothold is not let go) */
-        int holds = error[i] <= RELEASE_SHARE * leg->info.length * c->scale;
-        if (c->legs[i].state == SC_LEG_STANCE && !c->legs[i].settling && !holds &&
-            (anchored_count(c) - 1) * 2 >= n) {
+        if (loses_hold(c, i, error[i]) && (anchored_count(c) - 1) * 2 >= n) {
             sc_vec3 end = in_view_of_coxa(c, env, i, position, rotation,
                                           v3_sub(c->legs[i].contact, c->legs[i].shortfall));
             sc_physics_set_position(env->physics, c->legs[i].body,
@@ -2032,8 +2040,8 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
             solve_leg_again(c, env, i, position, rotation, 0, angles[i], previous[i]);
         }
         /* a leg settling onto its foothold goes on settling until its foot holds */
-        int settles = c->legs[i].state == SC_LEG_STANCE && c->legs[i].settling && !holds &&
-                      c->legs[i].just_planted < SETTLE_FRAMES;
+        int settles = c->legs[i].state == SC_LEG_STANCE && c->legs[i].settling &&
+                      error[i] > release_distance(c, i) && c->legs[i].just_planted < SETTLE_FRAMES;
         c->legs[i].just_planted = settles ? c->legs[i].just_planted + 1 : 0;
         if (c->legs[i].state != SC_LEG_STANCE &&
             c->legs[i].clearance >= LIFT_SHARE * c->foot_radius)
