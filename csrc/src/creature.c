@@ -58,6 +58,8 @@
    swing has lasted LIFT_GRACE frames past its time */
 #define LIFT_SHARE 0.75
 #define LIFT_GRACE 2.0
+/* how far, in leg lengths, a leg in the air wrapped into a surface tries lifting its foot off it */
+#define WRAP_LIFT_SHARE 0.2
 /* early in its swing (before this phase) a target node kept off the surface its foot left (one
    whose normal is within LEAVING_COS of it) by this share of the leg's length */
 #define LEAVING_PHASE 0.25
@@ -1897,6 +1899,30 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
                     memcpy(angles, before, sizeof(double) * (size_t)leg->info.joint_count);
                     result.end = points[count - 1];
                     result.error = v3_dist(result.end, target);
+                } else {
+                    /* ... and if neither is, of the poses turned within the limit from last
+                       frame's toward its target and toward its foot lifted off the surface
+                       entered, takes the one whose joints lie least deep behind a face (a
+                       tarsus wrapped into a table's corner comes back over the edge) */
+                    sc_vec3 lifted = v3_madd(result.end, hit_normal,
+                                             WRAP_LIFT_SHARE * leg->info.length * c->scale);
+                    sc_vec3 goals[2] = {target, lifted};
+                    double shallow = SHALLOW_SHARE * c->foot_radius;
+                    double deepest = pose_depth(c, env, i, &parent_pos, &parent_rot, angles);
+                    for (int g = 0; g < 2 && deepest > shallow; g++) {
+                        double tried[SC_MAX_LEG_JOINTS];
+                        sc_vec3 tried_end;
+                        int clear;
+                        bounded_pose(c, env, i, &parent_pos, &parent_rot, goals[g], &hit,
+                                     &hit_normal, before, tried, &tried_end, &clear);
+                        double depth = pose_depth(c, env, i, &parent_pos, &parent_rot, tried);
+                        if (depth < deepest - 1e-9) {
+                            deepest = depth;
+                            memcpy(angles, tried, sizeof(double) * (size_t)leg->info.joint_count);
+                            result.end = tried_end;
+                            result.error = v3_dist(tried_end, target);
+                        }
+                    }
                 }
             }
         }
