@@ -671,6 +671,23 @@ static int trailing(const sc_creature *c, int leg, sc_vec3 position, sc_quat rot
     return v3_len(lag) > 0.8 * c->model->attributes.legs[leg].max_stride * c->scale;
 }
 
+/* how far inside a solid a point of leg i may lie and still be found there: its length */
+static double inside_reach(const sc_creature *c, int i)
+{
+    return c->model->legs[i].info.length * c->scale;
+}
+
+/* how far point, of leg i, lies behind the face of the surface nearest it (0 in front of it) */
+static double depth_behind(const sc_creature *c, const sc_creature_env *env, int i, sc_vec3 point)
+{
+    sc_vec3 near, near_normal;
+    sc_query_hit side;
+    if (sc_query_nearest_hit(env->query, point, inside_reach(c, i), &near, &near_normal, &side) &&
+        side.behind)
+        return v3_dist(near, point);
+    return 0;
+}
+
 /* starts a stride of leg toward where its foot should land (paper §5.2-5.3) */
 static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 position,
                          sc_quat rotation, double duration)
@@ -692,11 +709,18 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
     sc_vec3 rest = v3_add(body_then, quat_rotate(turned, v3_scale(ml->rest_foot_body, c->scale)));
     sc_vec3 landing = v3_madd(rest, v, 0.5 * stance);
     /* the stride starts from the foot: a target node the foot could not follow (left behind by
-       a body that climbed on) first comes back to it */
+       a body that climbed on) first comes back to it, to a point of it in view of the coxa. A
+       foot out of the coxa's view (the leg reaches around an edge) that stands in front of the
+       surfaces is the exception: it lifts straight off its surface over a Bezier, rather than
+       be dragged along it to the point in view */
     sc_vec3 origin = sc_physics_position(env->physics, sim->body);
-    sc_vec3 foot_node = in_view_of_coxa(c, env, leg, position, rotation,
-                                        v3_madd(sim->reached, sim->normal, c->foot_radius));
-    if (v3_dist(origin, foot_node) > 0.1 * ml->info.length * c->scale) {
+    sc_vec3 foot_node = v3_madd(sim->reached, sim->normal, c->foot_radius);
+    sc_vec3 seen = in_view_of_coxa(c, env, leg, position, rotation, foot_node);
+    double near = 0.1 * ml->info.length * c->scale;
+    int hidden = v3_dist(seen, foot_node) > near && depth_behind(c, env, leg, foot_node) <= 0;
+    if (!hidden)
+        foot_node = seen;
+    if (v3_dist(origin, foot_node) > near) {
         origin = foot_node;
         sc_physics_set_position(env->physics, sim->body, origin);
     }
@@ -722,7 +746,7 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
         v3_reject(v3_sub(v3_madd(found ? hold : landing, up, c->foot_radius), origin), up);
     double rise =
         found ? v3_dot(v3_sub(v3_madd(hold, hold_normal, c->foot_radius), origin), up) : 0;
-    int even = !found || (v3_dot(hold_normal, up) > 0.94 && fabs(rise) < 0.5 * height);
+    int even = !hidden && (!found || (v3_dot(hold_normal, up) > 0.94 && fabs(rise) < 0.5 * height));
     double length = v3_len(step);
     sim->direction = v3_norm_or(step, forward);
     sim->length = length < longest ? length : longest;
@@ -1538,23 +1562,6 @@ static sc_vec3 out_of_surface(sc_vec3 point, sc_vec3 near, sc_vec3 near_normal,
                               const sc_query_hit *side)
 {
     return side->behind ? v3_scale(near_normal, -1) : v3_norm_or(v3_sub(point, near), near_normal);
-}
-
-/* how far inside a solid a point of leg i may lie and still be found there: its length */
-static double inside_reach(const sc_creature *c, int i)
-{
-    return c->model->legs[i].info.length * c->scale;
-}
-
-/* how far point, of leg i, lies behind the face of the surface nearest it (0 in front of it) */
-static double depth_behind(const sc_creature *c, const sc_creature_env *env, int i, sc_vec3 point)
-{
-    sc_vec3 near, near_normal;
-    sc_query_hit side;
-    if (sc_query_nearest_hit(env->query, point, inside_reach(c, i), &near, &near_normal, &side) &&
-        side.behind)
-        return v3_dist(near, point);
-    return 0;
 }
 
 /* how far foot lies past the floor plane through floor_point, or behind the face of the surface
