@@ -1764,6 +1764,33 @@ static double keep_clear(const sc_creature *c, const sc_creature_env *env, int i
     return side.behind ? -distance : distance;
 }
 
+/* of leg i's last frame's pose turned within the limit toward each of the two goals (the first
+   its target), with its joints above the floor plane, takes into angles and result the one whose
+   joints lie least deep behind a face, where that is less deep than the pose in angles (which
+   stays while it lies no deeper than SHALLOW_SHARE of a foot radius) */
+static void least_deep_pose(const sc_creature *c, const sc_creature_env *env, int i,
+                            const sc_vec3 *parent_pos, const sc_quat *parent_rot,
+                            const sc_vec3 *goals, const sc_vec3 *floor_point,
+                            const sc_vec3 *floor_normal, double *angles, sc_ik_result *result)
+{
+    double shallow = SHALLOW_SHARE * c->foot_radius;
+    double deepest = pose_depth(c, env, i, parent_pos, parent_rot, angles);
+    for (int g = 0; g < 2 && deepest > shallow; g++) {
+        double tried[SC_MAX_LEG_JOINTS];
+        sc_vec3 tried_end;
+        int clear;
+        bounded_pose(c, env, i, parent_pos, parent_rot, goals[g], floor_point, floor_normal,
+                     c->legs[i].previous_angles, tried, &tried_end, &clear);
+        double depth = pose_depth(c, env, i, parent_pos, parent_rot, tried);
+        if (depth < deepest - 1e-9) {
+            deepest = depth;
+            memcpy(angles, tried, sizeof(double) * (size_t)c->model->legs[i].info.joint_count);
+            result->end = tried_end;
+            result->error = v3_dist(tried_end, goals[0]);
+        }
+    }
+}
+
 /* a foot in the air still behind a surface's face (a target out of reach pulled it there, or the
    body carried a leg at its limits in) takes, of its last frame's pose turned within the limit
    toward the target and toward a point off that surface, the one whose leg lies least deep;
@@ -1783,21 +1810,7 @@ static void bring_out(const sc_creature *c, const sc_creature_env *env, int i,
         return;
     sc_vec3 out = out_of_surface(result->end, near, near_normal, &side);
     sc_vec3 goals[2] = {target, v3_madd(near, out, CLEAR_SHARE * c->foot_radius)};
-    double deepest = pose_depth(c, env, i, parent_pos, parent_rot, angles);
-    for (int g = 0; g < 2 && deepest > shallow; g++) {
-        double tried[SC_MAX_LEG_JOINTS];
-        sc_vec3 tried_end;
-        int clear;
-        bounded_pose(c, env, i, parent_pos, parent_rot, goals[g], &near, &out,
-                     c->legs[i].previous_angles, tried, &tried_end, &clear);
-        double depth = pose_depth(c, env, i, parent_pos, parent_rot, tried);
-        if (depth < deepest - 1e-9) {
-            deepest = depth;
-            memcpy(angles, tried, sizeof(double) * (size_t)c->model->legs[i].info.joint_count);
-            result->end = tried_end;
-            result->error = v3_dist(tried_end, target);
-        }
-    }
+    least_deep_pose(c, env, i, parent_pos, parent_rot, goals, &near, &out, angles, result);
 }
 
 /* solves leg's IK for the body at position and rotation from a warm start, with letting_go planted
@@ -1914,22 +1927,8 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
                     sc_vec3 lifted = v3_madd(result.end, hit_normal,
                                              WRAP_LIFT_SHARE * leg->info.length * c->scale);
                     sc_vec3 goals[2] = {target, lifted};
-                    double shallow = SHALLOW_SHARE * c->foot_radius;
-                    double deepest = pose_depth(c, env, i, &parent_pos, &parent_rot, angles);
-                    for (int g = 0; g < 2 && deepest > shallow; g++) {
-                        double tried[SC_MAX_LEG_JOINTS];
-                        sc_vec3 tried_end;
-                        int clear;
-                        bounded_pose(c, env, i, &parent_pos, &parent_rot, goals[g], &hit,
-                                     &hit_normal, before, tried, &tried_end, &clear);
-                        double depth = pose_depth(c, env, i, &parent_pos, &parent_rot, tried);
-                        if (depth < deepest - 1e-9) {
-                            deepest = depth;
-                            memcpy(angles, tried, sizeof(double) * (size_t)leg->info.joint_count);
-                            result.end = tried_end;
-                            result.error = v3_dist(tried_end, target);
-                        }
-                    }
+                    least_deep_pose(c, env, i, &parent_pos, &parent_rot, goals, &hit, &hit_normal,
+                                    angles, &result);
                 }
             }
         }
