@@ -140,6 +140,20 @@ static sc_vec3 foot_of(const sc_creature *c, const sc_creature_env *env, int leg
     return v3_madd(sc_physics_position(env->physics, sim->body), up, -c->foot_radius);
 }
 
+/* the surface point nearest p within radius, and the normal of its face's front: a point a little
+   behind the face (a foot the IK left pressed into it) gets the face's own normal, not the one
+   turned toward it; 0 when there is none */
+static int front_nearest(const sc_creature_env *env, sc_vec3 p, double radius, sc_vec3 *point,
+                         sc_vec3 *normal)
+{
+    sc_query_hit side;
+    if (!sc_query_nearest_hit(env->query, p, radius, point, normal, &side))
+        return 0;
+    if (side.behind)
+        *normal = v3_scale(*normal, -1);
+    return 1;
+}
+
 /* the prop and material of the surface at point; the default material when the world has no
    materials or props (then nothing is looked up) */
 static void surface_at(const sc_creature_env *env, sc_vec3 point, double radius, int *prop,
@@ -592,7 +606,7 @@ static sc_vec3 lift_off_normal(const sc_creature *c, const sc_creature_env *env,
                                const sc_leg_sim *sim)
 {
     sc_vec3 under, normal;
-    if (sc_query_nearest(env->query, sim->reached, 2.0 * c->foot_radius, &under, &normal))
+    if (front_nearest(env, sim->reached, 2.0 * c->foot_radius, &under, &normal))
         return normal;
     return sim->normal;
 }
@@ -1297,8 +1311,7 @@ static int foot_touches(sc_creature *c, const sc_creature_env *env, int leg, sc_
         sim->state == SC_LEG_SEARCH || (coming_down && sim->slipping <= 0 && may_land(sim, env));
     if (!landing)
         return 0;
-    if (!sc_query_nearest(env->query, sim->reached, NEAR_TOUCH_SHARE * c->foot_radius, point,
-                          normal))
+    if (!front_nearest(env, sim->reached, NEAR_TOUCH_SHARE * c->foot_radius, point, normal))
         return 0;
     sc_vec3 foothold_normal = sim->touched ? sim->touch_normal : sim->normal;
     if (v3_dist(*point, sim->reached) > TOUCH_SHARE * c->foot_radius &&
