@@ -33,9 +33,6 @@
 #define STRETCH_LIMIT 0.92
 /* ... or folded under the body closer than this share */
 #define CRAMP_LIMIT 0.4
-/* a foot trailing on a face turned farther than this (cosine) from the body's counts as stretched
-   only on a leg reaching farther than at rest */
-#define BENT_COS 0.866
 /* ... or when IK leaves its foot this share of the leg's length off the target */
 #define UNREACHABLE_SHARE 0.002
 /* ... and a planted foot IK leaves farther than this share off its contact lets go */
@@ -678,23 +675,11 @@ static void take_off(const sc_creature_env *env, sc_leg_sim *sim, int hopping)
     sc_physics_set_held(env->physics, sim->body, 0);
 }
 
-/* whether an anchored foot lags its rest place by more than its stride (limb integrity). A foot
-   on a face turned more than BENT_COS from the body's (below an edge the body leans over, on a
-   riser), in view of its coxa, whose leg reaches no farther than at rest lags only because the
-   surfaces turn: the leg is bent there, not stretched, and the body may walk on over it */
-static int trailing(const sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 position,
-                    sc_quat rotation)
+/* whether an anchored foot lags its rest place by more than its stride (limb integrity) */
+static int trailing(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation)
 {
     const sc_model_leg *ml = &c->model->legs[leg];
-    const sc_leg_sim *sim = &c->legs[leg];
     sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
-    if (v3_dot(sim->normal, up) < BENT_COS) {
-        sc_vec3 coxa = sc_creature_coxa_in_view(c, env, leg, position, rotation);
-        double rest_span = v3_dist(ml->coxa_body, ml->rest_foot_body) * c->scale;
-        if (v3_dist(coxa, sim->contact) < rest_span &&
-            sees(c, env, coxa, v3_madd(sim->contact, sim->normal, c->foot_radius)))
-            return 0;
-    }
     sc_vec3 rest = v3_add(position, quat_rotate(rotation, v3_scale(ml->rest_foot_body, c->scale)));
     sc_vec3 lag = v3_reject(v3_sub(c->legs[leg].contact, rest), up);
     return v3_len(lag) > 0.8 * c->model->attributes.legs[leg].max_stride * c->scale;
@@ -937,7 +922,7 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
             sim->pending = 1;
         /* limb integrity: a foot trailing far behind its rest place counts as stretched */
         if (sim->state == SC_LEG_STANCE && walking && sc_reflex_stance(c, i, position, rotation) &&
-            trailing(c, env, i, position, rotation))
+            trailing(c, i, position, rotation))
             sim->flags |= SC_FLAG_STRETCHED;
         /* a leg lifts only if at least half stay anchored and, unless it is stretched, no
            neighbour is in the air */

@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x024052762bb55c7dULL},
-    {"Clang-Debug", 0x024052762bb55c7dULL},
+    {"GNU-Release", 0xc43e963b59810beeULL},
+    {"Clang-Debug", 0xc43e963b59810beeULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
