@@ -33,6 +33,9 @@
 #define STRETCH_LIMIT 0.92
 /* ... or folded under the body closer than this share */
 #define CRAMP_LIMIT 0.4
+/* a foot trailing on a face turned farther than this (cosine) from the body's counts as stretched
+   only on a leg reaching farther than at rest */
+#define BENT_COS 0.866
 /* ... or when IK leaves its foot this share of the leg's length off the target */
 #define UNREACHABLE_SHARE 0.002
 /* ... and a planted foot IK leaves farther than this share off its contact lets go */
@@ -346,6 +349,8 @@ sc_status sc_creature_init(sc_creature *c, const sc_model *model, const sc_creat
             sim->contact = rest;
             sim->normal = up;
         }
+        sim->takeoff_point = sim->contact;
+        sim->takeoff_normal = sim->normal;
         sim->previous = sc_physics_position(env->physics, sim->body);
         sim->reached = sim->contact;
     }
@@ -600,15 +605,16 @@ static int path_blocked(const sc_creature *c, const sc_creature_env *env, const 
     return sc_query_any_hit(env->query, samples, from, dir, length);
 }
 
-/* the normal of the surface a searching foot lifts off: the one under it (it may rest on another
-   than it last stood on), else the foothold it last stood on */
-static sc_vec3 lift_off_normal(const sc_creature *c, const sc_creature_env *env,
-                               const sc_leg_sim *sim)
+/* the surface sim's foot takes off from, into sim->takeoff_point and sim->takeoff_normal: the
+   foothold it stands on; for a foot in the air (a search, or a swing that struck a surface but
+   never planted on it) the surface under it, else the foothold it last stood on */
+static void set_takeoff(const sc_creature *c, const sc_creature_env *env, sc_leg_sim *sim)
 {
-    sc_vec3 under, normal;
-    if (front_nearest(env, sim->reached, 2.0 * c->foot_radius, &under, &normal))
-        return normal;
-    return sim->normal;
+    if (sim->state != SC_LEG_STANCE && front_nearest(env, sim->reached, 2.0 * c->foot_radius,
+                                                     &sim->takeoff_point, &sim->takeoff_normal))
+        return;
+    sim->takeoff_point = sim->contact;
+    sim->takeoff_normal = sim->normal;
 }
 
 /* the length of a stride's path, summed over short chords */
@@ -675,11 +681,23 @@ static void take_off(const sc_creature_env *env, sc_leg_sim *sim, int hopping)
     sc_physics_set_held(env->physics, sim->body, 0);
 }
 
-/* whether an anchored foot lags its rest place by more than its stride (limb integrity) */
-static int trailing(const sc_creature *c, int leg, sc_vec3 position, sc_quat rotation)
+/* whether an anchored foot lags its rest place by more than its stride (limb integrity). A foot
+   on a face turned more than BENT_COS from the body's (below an edge the body leans over, on a
+   riser), in view of its coxa, whose leg reaches no farther than at rest lags only because the
+   surfaces turn: the leg is bent there, not stretched, and the body may walk on over it */
+static int trailing(const sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 position,
+                    sc_quat rotation)
 {
     const sc_model_leg *ml = &c->model->legs[leg];
+    const sc_leg_sim *sim = &c->legs[leg];
     sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
+    if (v3_dot(sim->normal, up) < BENT_COS) {
+        sc_vec3 coxa = sc_creature_coxa_in_view(c, env, leg, position, rotation);
+        double rest_span = v3_dist(ml->coxa_body, ml->rest_foot_body) * c->scale;
+        if (v3_dist(coxa, sim->contact) < rest_span &&
+            sees(c, env, coxa, v3_madd(sim->contact, sim->normal, c->foot_radius)))
+            return 0;
+    }
     sc_vec3 rest = v3_add(position, quat_rotate(rotation, v3_scale(ml->rest_foot_body, c->scale)));
     sc_vec3 lag = v3_reject(v3_sub(c->legs[leg].contact, rest), up);
     return v3_len(lag) > 0.8 * c->model->attributes.legs[leg].max_stride * c->scale;
@@ -728,7 +746,8 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
        surfaces is the exception: it lifts straight off its surface over a Bezier, rather than
        be dragged along it to the point in view */
     sc_vec3 origin = sc_physics_position(env->physics, sim->body);
-    sc_vec3 foot_node = v3_madd(sim->reached, sim->normal, c->foot_radius);
+    set_takeoff(c, env, sim);
+    sc_vec3 foot_node = v3_madd(sim->reached, sim->takeoff_normal, c->foot_radius);
     sc_vec3 seen = in_view_of_coxa(c, env, leg, position, rotation, foot_node);
     double near = 0.1 * ml->info.length * c->scale;
     int hidden = v3_dist(seen, foot_node) > near && depth_behind(c, env, leg, foot_node) <= 0;
@@ -771,7 +790,7 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
             even = 0;
     }
     if (!even) {
-        plan_bezier(c, env, sim, up, sim->normal, hold, hold_normal,
+        plan_bezier(c, env, sim, up, sim->takeoff_normal, hold, hold_normal,
                     fmax(height, 0.25 * v3_dist(origin, hold)));
         /* a Bezier strikes at its end: the same swing time as the ellipse's half path, longer
            for a path so long that the foot could not keep up with the ellipse's pace */
@@ -795,7 +814,8 @@ static void start_hop(sc_creature *c, const sc_creature_env *env, int leg, sc_qu
     double height =
         fmax(HOP_HEIGHT_SHARE * la->max_height * c->scale, 0.25 * v3_dist(origin, point));
     sim->origin = origin;
-    plan_bezier(c, env, sim, up, lift_off_normal(c, env, sim), point, normal, height);
+    set_takeoff(c, env, sim);
+    plan_bezier(c, env, sim, up, sim->takeoff_normal, point, normal, height);
     /* at the pace of a stride's swing, and never shorter than a swing may be */
     double swing = 0.5 * c->model->attributes.init_duration * c->time_scale;
     double pace = la->max_stride * c->scale / swing;
@@ -922,7 +942,7 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
             sim->pending = 1;
         /* limb integrity: a foot trailing far behind its rest place counts as stretched */
         if (sim->state == SC_LEG_STANCE && walking && sc_reflex_stance(c, i, position, rotation) &&
-            trailing(c, i, position, rotation))
+            trailing(c, env, i, position, rotation))
             sim->flags |= SC_FLAG_STRETCHED;
         /* a leg lifts only if at least half stay anchored and, unless it is stretched, no
            neighbour is in the air */
@@ -990,7 +1010,7 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
                 /* early in the swing, a node running into the surface its foot leaves (a riser, a
                    wall it stood on) stays clear of it: a foot brushing along that surface would
                    look planted while it moves */
-                if (sim->phase < LEAVING_PHASE && v3_dot(n, sim->normal) > LEAVING_COS)
+                if (sim->phase < LEAVING_PHASE && v3_dot(n, sim->takeoff_normal) > LEAVING_COS)
                     into += HOVER_SHARE * m->legs[i].info.length * c->scale;
                 goal = v3_madd(goal, n, into);
                 /* a foot swung into a loose prop kicks it: the leg pushes the prop's surface
@@ -1855,17 +1875,21 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
             target = v3_madd(coxa, v3_norm(out), most);
     }
     /* the knees stay above the surface the foot stands on, or is landing on (a swing's node
-       resting on the foothold it struck), or else last stood on */
+       resting on the foothold it struck), or else took off from */
     int landing = sim->state == SC_LEG_SWING && sim->touched;
     /* ... and a search's node resting on a surface past the plane of the one it left (the tread
        above the riser it climbed): kept in front of the riser, the leg could not get there */
     if (sim->state == SC_LEG_SEARCH && sim->touched &&
-        v3_dot(v3_sub(target, sim->contact), sim->normal) < -c->foot_radius)
+        v3_dot(v3_sub(target, sim->takeoff_point), sim->takeoff_normal) < -c->foot_radius)
         landing = 1;
     sc_ik_def def = sc_default_ik_def();
     def.use_floor = 1;
-    def.floor_point = landing ? sim->touch_point : sim->contact;
-    def.floor_normal = landing ? sim->touch_normal : sim->normal;
+    def.floor_point = landing                       ? sim->touch_point
+                      : sim->state == SC_LEG_STANCE ? sim->contact
+                                                    : sim->takeoff_point;
+    def.floor_normal = landing                       ? sim->touch_normal
+                       : sim->state == SC_LEG_STANCE ? sim->normal
+                                                     : sim->takeoff_normal;
     /* a planted leg takes no fresh answer that would turn a joint faster than a leg in the air,
        unless that is the only way it keeps its foot where it stands */
     if (c->legs[i].state == SC_LEG_STANCE)

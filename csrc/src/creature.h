@@ -44,8 +44,10 @@ typedef struct sc_leg_sim {
                           since then: the frames so far (0 once it no longer settles) */
     int settling;      /* the last pose was a settling one, short of the foothold */
     sc_vec3 touch_point, touch_normal;
-    int search_probe; /* search reflex: probes tried so far */
-    int hopping;      /* the swing is a search's hop to a surface it found */
+    sc_vec3 takeoff_point, takeoff_normal; /* the surface the foot left for the current swing or
+                                              search, and its normal */
+    int search_probe;                      /* search reflex: probes tried so far */
+    int hopping;                           /* the swing is a search's hop to a surface it found */
     /* the surface the foot stands on */
     int prop;              /* the prop it is anchored on, or -1 */
     int material;          /* material of the surface last struck */
