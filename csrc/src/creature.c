@@ -779,7 +779,10 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
         v3_reject(v3_sub(v3_madd(found ? hold : landing, up, c->foot_radius), origin), up);
     double rise =
         found ? v3_dot(v3_sub(v3_madd(hold, hold_normal, c->foot_radius), origin), up) : 0;
-    int even = !hidden && (!found || (v3_dot(hold_normal, up) > 0.94 && fabs(rise) < 0.5 * height));
+    /* ... and only off a surface facing the body's up: off a riser or a wall the body leans
+       toward, the ellipse's step runs along that surface, the foot sliding up it */
+    int even = !hidden && v3_dot(sim->takeoff_normal, up) > 0.94 &&
+               (!found || (v3_dot(hold_normal, up) > 0.94 && fabs(rise) < 0.5 * height));
     double length = v3_len(step);
     sim->direction = v3_norm_or(step, forward);
     sim->length = length < longest ? length : longest;

@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xbcc59af11c5248b6ULL},
-    {"Clang-Debug", 0xbcc59af11c5248b6ULL},
+    {"GNU-Release", 0x4a533d6d1ef892a5ULL},
+    {"Clang-Debug", 0x4a533d6d1ef892a5ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
