@@ -1274,6 +1274,18 @@ static int foot_can_plant(const sc_creature *c, int leg, sc_vec3 position, sc_qu
     return 1;
 }
 
+/* whether the foot of sim, waiting on its foothold, is still closing in on it (its way there
+   shorter than a frame earlier by half a foot radius): then it goes on waiting and turning at the
+   bounded rate, rather than snap onto the foothold (a coxa turned 47 degrees in one frame for the
+   last millimetre) or give up; records the way for the next frame */
+static int closing_in(const sc_creature *c, sc_leg_sim *sim)
+{
+    double away = v3_dist(sim->reached, sim->touch_point);
+    int closing = away < sim->touch_gap - 0.5 * c->foot_radius;
+    sim->touch_gap = away;
+    return closing;
+}
+
 /* the target node of leg comes to rest on point, where it waits for the foot to catch up */
 static void rest_node_on(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 point,
                          sc_vec3 normal)
@@ -1281,6 +1293,7 @@ static void rest_node_on(sc_creature *c, const sc_creature_env *env, int leg, sc
     sc_leg_sim *sim = &c->legs[leg];
     sim->touched = 1;
     sim->touch_wait = 0;
+    sim->touch_gap = HUGE_VAL;
     sim->touch_point = point;
     sim->touch_normal = normal;
     sc_physics_set_position(env->physics, sim->body, v3_madd(point, normal, c->foot_radius));
@@ -1395,12 +1408,13 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
                 /* touched: wait on the surface until the swing has lasted long enough and the
                    foot, turning its joints at a bounded rate, has caught up with the node */
                 sim->touch_wait += dt;
+                int closing = closing_in(c, sim);
                 if (may_land(sim, env) &&
                     foot_can_plant(c, i, position, rotation, sim->touch_point, sim->touch_normal,
-                                   !waited(sim, env, WAIT_FRAMES))) {
+                                   closing || !waited(sim, env, WAIT_FRAMES))) {
                     anchor(c, env, i, sim->touch_point, sim->touch_normal);
                     orient = 1;
-                } else if (waited(sim, env, GIVE_UP_FRAMES)) {
+                } else if (!closing && waited(sim, env, GIVE_UP_FRAMES)) {
                     /* the foot never got there: the stride starts again from where it is */
                     start_stride(c, env, i, position, rotation,
                                  m->attributes.init_duration * c->time_scale);
@@ -1440,13 +1454,14 @@ void sc_creature_post_step(sc_creature *c, const sc_creature_env *env, double dt
             }
         } else if (sim->state == SC_LEG_SEARCH && sim->touched) {
             /* a surface found: the foot plants on it once it has got there, turning faster after
-               WAIT_FRAMES; after GIVE_UP_FRAMES the search goes on */
+               WAIT_FRAMES unless it is still closing in; after GIVE_UP_FRAMES the search goes on */
             sim->touch_wait += dt;
+            int closing = closing_in(c, sim);
             if (foot_can_plant(c, i, position, rotation, sim->touch_point, sim->touch_normal,
-                               !waited(sim, env, WAIT_FRAMES))) {
+                               closing || !waited(sim, env, WAIT_FRAMES))) {
                 anchor(c, env, i, sim->touch_point, sim->touch_normal);
                 orient = 1;
-            } else if (waited(sim, env, GIVE_UP_FRAMES)) {
+            } else if (!closing && waited(sim, env, GIVE_UP_FRAMES)) {
                 /* the foot never got there: the search goes on */
                 sim->touched = 0;
             }

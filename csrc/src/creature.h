@@ -40,6 +40,7 @@ typedef struct sc_leg_sim {
     double clearance;  /* how far the last pose put the foot off the surfaces (negative: behind
                           a face; 0 while planted) */
     double touch_wait; /* seconds resting there so far */
+    double touch_gap;  /* how far the foot was from touch_point at the last check */
     int just_planted;  /* anchored since the last pose was solved, or settling onto its foothold
                           since then: the frames so far (0 once it no longer settles) */
     int settling;      /* the last pose was a settling one, short of the foothold */
