@@ -691,16 +691,17 @@ static int trailing(const sc_creature *c, const sc_creature_env *env, int leg, s
     const sc_model_leg *ml = &c->model->legs[leg];
     const sc_leg_sim *sim = &c->legs[leg];
     sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
-    if (v3_dot(sim->normal, up) < BENT_COS) {
-        sc_vec3 coxa = sc_creature_coxa_in_view(c, env, leg, position, rotation);
-        double rest_span = v3_dist(ml->coxa_body, ml->rest_foot_body) * c->scale;
-        if (v3_dist(coxa, sim->contact) < rest_span &&
-            sees(c, env, coxa, v3_madd(sim->contact, sim->normal, c->foot_radius)))
-            return 0;
-    }
     sc_vec3 rest = v3_add(position, quat_rotate(rotation, v3_scale(ml->rest_foot_body, c->scale)));
-    sc_vec3 lag = v3_reject(v3_sub(c->legs[leg].contact, rest), up);
-    return v3_len(lag) > 0.8 * c->model->attributes.legs[leg].max_stride * c->scale;
+    sc_vec3 lag = v3_reject(v3_sub(sim->contact, rest), up);
+    if (v3_len(lag) <= 0.8 * c->model->attributes.legs[leg].max_stride * c->scale)
+        return 0;
+    /* the bent leg's exemption, whose rays are cast only for a foot that lags */
+    if (v3_dot(sim->normal, up) >= BENT_COS)
+        return 1;
+    sc_vec3 coxa = sc_creature_coxa_in_view(c, env, leg, position, rotation);
+    double rest_span = v3_dist(ml->coxa_body, ml->rest_foot_body) * c->scale;
+    return !(v3_dist(coxa, sim->contact) < rest_span &&
+             sees(c, env, coxa, v3_madd(sim->contact, sim->normal, c->foot_radius)));
 }
 
 /* how far inside a solid a point of leg i may lie and still be found there: its length */
