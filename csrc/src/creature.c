@@ -488,8 +488,8 @@ static int foothold_holds(const sc_creature *c, const sc_creature_env *env, int 
 }
 
 /* a foothold near landing: the first surface along the leg's reach toward it, below it, or
-   around an edge beyond it or beside it, else the surface nearest to it; 1 when one is found
-   within reach of the coxa */
+   around an edge beyond it or beside it, else the surface nearest to it, or the point of that
+   surface the foot gets nearest reaching for it; 1 when one is found within reach of the coxa */
 static int find_foothold(const sc_creature *c, const sc_creature_env *env, int leg,
                          sc_vec3 position, sc_quat rotation, sc_vec3 landing, sc_vec3 *point,
                          sc_vec3 *normal)
@@ -566,11 +566,37 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
     /* no ray met a surface the leg can stand on: the surface nearest the landing point (the
        flank of a pole the landing lies beside) */
     sc_vec3 hit, n;
-    if (sc_query_nearest(env->query, landing, reach, &hit, &n) &&
-        foothold_holds(c, env, leg, position, rotation, coxa, hit, n)) {
+    if (!sc_query_nearest(env->query, landing, reach, &hit, &n))
+        return 0;
+    if (foothold_holds(c, env, leg, position, rotation, coxa, hit, n)) {
         *point = hit;
         *normal = n;
         return 1;
+    }
+    /* where the leg cannot get there, the point of that surface under where its foot gets
+       reaching for it (the tread a body still pitched up its riser has climbed over) */
+    sc_vec3 parent_pos;
+    sc_quat parent_rot;
+    leg_parent(c, leg, position, rotation, &parent_pos, &parent_rot);
+    sc_ik_def def = sc_default_ik_def();
+    double angles[SC_MAX_LEG_JOINTS];
+    memcpy(angles, c->legs[leg].angles, sizeof angles);
+    sc_vec3 aim = hit;
+    for (int pass = 0; pass < 2; pass++) {
+        sc_ik_result result;
+        sc_ik_solve_leg(c->model, leg, &parent_pos, &parent_rot, c->scale, &aim, &def, angles,
+                        &result);
+        sc_vec3 probe = v3_madd(result.end, n, 0.25 * reach);
+        double t;
+        sc_vec3 under;
+        if (!sc_query_raycast(env->query, probe, v3_scale(n, -1), 0.5 * reach, &t, &under))
+            return 0;
+        aim = v3_madd(probe, n, -t);
+        if (foothold_holds(c, env, leg, position, rotation, coxa, aim, under)) {
+            *point = aim;
+            *normal = under;
+            return 1;
+        }
     }
     return 0;
 }
