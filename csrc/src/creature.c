@@ -487,6 +487,19 @@ static int foothold_holds(const sc_creature *c, const sc_creature_env *env, int 
            leg_reaches(c, leg, position, rotation, point, normal);
 }
 
+/* the surface under p along -n, looked for from reach/4 off it along n, as far as reach/4 past
+   it; 1 with the point and its normal */
+static int surface_under(const sc_creature_env *env, sc_vec3 p, sc_vec3 n, double reach,
+                         sc_vec3 *point, sc_vec3 *normal)
+{
+    sc_vec3 probe = v3_madd(p, n, 0.25 * reach);
+    double t;
+    if (!sc_query_raycast(env->query, probe, v3_scale(n, -1), 0.5 * reach, &t, normal))
+        return 0;
+    *point = v3_madd(probe, n, -t);
+    return 1;
+}
+
 /* a foothold near landing: the first surface along the leg's reach toward it, below it, or
    around an edge beyond it or beside it, else the surface nearest to it, or the point of that
    surface the foot gets nearest reaching for it; 1 when one is found within reach of the coxa */
@@ -549,12 +562,9 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
         for (int halve = 0;
              halve < 3 && v3_dot(n, up) < 0.7 && rest > 0.1 * reach && v3_len(climb) > 0.5;
              halve++, rest *= 0.5) {
-            sc_vec3 probe = v3_madd(v3_madd(hit, climb, rest), n, 0.25 * reach);
-            double s;
-            sc_vec3 m;
-            if (!sc_query_raycast(env->query, probe, v3_scale(n, -1), 0.5 * reach, &s, &m))
+            sc_vec3 high, m;
+            if (!surface_under(env, v3_madd(hit, climb, rest), n, reach, &high, &m))
                 continue;
-            sc_vec3 high = v3_madd(probe, n, -s);
             if (foothold_holds(c, env, leg, position, rotation, coxa, high, m)) {
                 *point = high;
                 *normal = m;
@@ -586,12 +596,9 @@ static int find_foothold(const sc_creature *c, const sc_creature_env *env, int l
         sc_ik_result result;
         sc_ik_solve_leg(c->model, leg, &parent_pos, &parent_rot, c->scale, &aim, &def, angles,
                         &result);
-        sc_vec3 probe = v3_madd(result.end, n, 0.25 * reach);
-        double t;
         sc_vec3 under;
-        if (!sc_query_raycast(env->query, probe, v3_scale(n, -1), 0.5 * reach, &t, &under))
+        if (!surface_under(env, result.end, n, reach, &aim, &under))
             return 0;
-        aim = v3_madd(probe, n, -t);
         if (foothold_holds(c, env, leg, position, rotation, coxa, aim, under)) {
             *point = aim;
             *normal = under;
