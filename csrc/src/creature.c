@@ -25,6 +25,9 @@
 #define HULL_GATE_SHARE 0.85
 /* ... and resist extension past this share of their reach */
 #define RESIST_SHARE 0.85
+/* a surface lies under a whisker when the way from it to the whisker is within this cosine of
+   the body's up */
+#define UNDER_COS 0.7
 /* the body looks this far ahead (seconds at scale 1) for a surface it is about to meet */
 #define LOOKAHEAD 0.1
 /* push regulator: time constant (s at scale 1) of the velocity tracking */
@@ -1101,8 +1104,13 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
             continue;
         nearest = fmin(nearest, gap);
         sc_vec3 dir = w->dir;
-        double lift = omega_e * omega_e * (target - gap) -
-                      2 * ELEVATION_ZETA * omega_e * v3_dot(velocity, dir);
+        double spring = omega_e * omega_e * (target - gap);
+        /* over an edge where the ground ends, the front whisker draws the body only toward a
+           surface under it: the face below the edge lies ahead of the body, and drawing the
+           body toward that face would hold it back from tipping over the edge */
+        if (k == 0 && c->ahead_edge && spring < 0 && v3_dot(dir, up) < UNDER_COS)
+            spring = 0;
+        double lift = spring - 2 * ELEVATION_ZETA * omega_e * v3_dot(velocity, dir);
         force = v3_madd(force, dir, c->mass * lift);
         felt++;
         double into = v3_dot(push_velocity, dir);

@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x4a533d6d1ef892a5ULL},
-    {"Clang-Debug", 0x4a533d6d1ef892a5ULL},
+    {"GNU-Release", 0x5644264798a33b12ULL},
+    {"Clang-Debug", 0x5644264798a33b12ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
