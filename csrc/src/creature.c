@@ -43,6 +43,9 @@
 #define UNREACHABLE_SHARE 0.002
 /* ... and a planted foot IK leaves farther than this share off its contact lets go */
 #define RELEASE_SHARE 0.01
+/* ... and one that may not let go keeps a foot missing its foothold by up to this many release
+   distances rather than flip its joints to another bend in one frame */
+#define HOLD_MISS_SHARE 2.0
 /* the share of the body's mass in one leg, whose momentum a swinging foot passes to a prop it
    runs into */
 #define LEG_MASS_SHARE 0.05
@@ -1951,7 +1954,10 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
                        : sim->state == SC_LEG_STANCE ? sim->normal
                                                      : sim->takeoff_normal;
     /* a planted leg takes no fresh answer that would turn a joint faster than a leg in the air,
-       unless that is the only way it keeps its foot where it stands */
+       unless that is the only way it keeps its foot where it stands: where its foot would miss
+       the foothold by more than the release distance. One that may not let go (fewer than half
+       the feet would stay planted) takes it only where the foot would miss by more than
+       HOLD_MISS_SHARE release distances; short of that it keeps the answer nearest its pose */
     if (c->legs[i].state == SC_LEG_STANCE)
         def.max_restart_jump = MAX_JOINT_STEP;
     double start_angles[SC_MAX_LEG_JOINTS];
@@ -1967,6 +1973,7 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     sc_ik_result result;
     sc_ik_solve_leg(c->model, i, &parent_pos, &parent_rot, c->scale, &target, &def, angles,
                     &result);
+    int may_release = (anchored_count(c) - letting_go - 1) * 2 >= c->model->leg_count;
     if (c->legs[i].state == SC_LEG_STANCE && result.error > release_distance(c, i)) {
         double jumped[SC_MAX_LEG_JOINTS];
         memcpy(jumped, start_angles, sizeof jumped);
@@ -1975,7 +1982,10 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         sc_ik_result held;
         sc_ik_solve_leg(c->model, i, &parent_pos, &parent_rot, c->scale, &target, &any, jumped,
                         &held);
-        if (held.error < result.error) {
+        int near_enough = !may_release &&
+                          result.error <= HOLD_MISS_SHARE * release_distance(c, i) &&
+                          largest_turn(c, i, jumped) > MAX_JOINT_STEP;
+        if (held.error < result.error && !near_enough) {
             memcpy(angles, jumped, sizeof jumped);
             result = held;
         }
@@ -2038,7 +2048,6 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
        which has none to turn from), else takes the pose that holds its foot */
     double limited[SC_MAX_LEG_JOINTS];
     sc_vec3 limited_end;
-    int may_release = (anchored_count(c) - letting_go - 1) * 2 >= c->model->leg_count;
     int planted = c->legs[i].state == SC_LEG_STANCE;
     if ((!planted || (may_release && !c->legs[i].just_planted)) &&
         rate_limited(c, env, i, &parent_pos, &parent_rot, angles, &def.floor_point,
