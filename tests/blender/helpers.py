@@ -169,9 +169,16 @@ class SolidSurface:
     def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Signed distance (N,) of points (N, 3), negative inside, and the normal (N, 3) of the
         nearest feature (a face's, or the mean of the faces at an edge or a corner)."""
+        dist, normals, _ = self.query_faces(points)
+        return dist, normals
+
+    def query_faces(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """As query, and also whether each point lies straight in front of or behind a face
+        (N,), rather than nearest to an edge or a corner."""
         find, near = self.tree.find_nearest, self.tree.find_nearest_range
         dist = np.empty(len(points))
         normals = np.empty((len(points), 3))
+        on_face = np.zeros(len(points), dtype=bool)
         for i, p in enumerate(points.tolist()):
             v = Vector(p)
             loc, n, _, d = find(v)
@@ -195,7 +202,8 @@ class SolidSurface:
                 behind = (v - loc).dot(n) < 0.0
             dist[i] = -d if behind else d
             normals[i] = n
-        return dist, normals
+            on_face[i] = straight
+        return dist, normals, on_face
 
 
 def pose_matrices(armature, frames) -> np.ndarray:
@@ -259,8 +267,9 @@ def measure_scenario(armature, frames, points_per_segment: int = 4) -> dict:
     root = heads[:, root_i]
 
     flat = np.concatenate([leg_points.reshape(count, -1, 3), body_points, root[:, None]], axis=1)
-    dist, normals = surface.query(flat.reshape(-1, 3))
+    dist, normals, on_face = surface.query_faces(flat.reshape(-1, 3))
     dist = dist.reshape(count, flat.shape[1])
+    on_face = on_face.reshape(count, flat.shape[1])
     normals = normals.reshape(count, flat.shape[1], 3)
     nl = legs * k
     leg_dist = dist[:, :nl].reshape(count, legs, k)
@@ -292,6 +301,7 @@ def measure_scenario(armature, frames, points_per_segment: int = 4) -> dict:
         "frames": frames, "feet": leg_points[:, :, -1], "foot_heights": leg_dist[:, :, -1],
         "foot_normals": leg_normals[:, :, -1], "leg_depths": np.maximum(-leg_dist, 0.0),
         "body_depths": np.maximum(-dist[:, nl:-1], 0.0), "root": root,
-        "root_distance": dist[:, -1], "root_normal": normals[:, -1], "root_up": up,
+        "root_distance": dist[:, -1], "root_normal": normals[:, -1],
+        "root_on_face": on_face[:, -1], "root_up": up,
         "rotations": rel, "bone_names": names, "leg_lengths": np.array(lengths),
     }

@@ -480,3 +480,28 @@ def test_scenario_metrics_pass_a_clean_walk_and_fail_each_fault():
     for metric, samples in faults.items():
         failed = {m for m, c in _checks(samples).items() if not c.passed}
         assert failed == {metric}, f"{metric} fault: failing {sorted(failed)}"
+
+
+def test_upright_transitions_over_an_edge_do_not_hang_on_rounding():
+    """Over a 90 degree edge the nearest surface's normal is the mean of the two faces', 45
+    degrees from each: whether the turns onto and off it pass the 45 degree transition threshold
+    must not depend on the last bit of that normal. Transitions follow the faces the body is
+    over, so the take is cut once, where the body reaches the riser's face."""
+    from scuttle.io import metrics
+
+    frames = 200
+    normals = np.tile([0.0, 0.0, 1.0], (frames, 1))
+    on_face = np.ones(frames, dtype=bool)
+    normals[90:97] = [math.sqrt(0.5), 0.0, math.sqrt(0.5)]     # over the edge
+    on_face[90:97] = False
+    normals[97:] = [1.0, 0.0, 0.0]                              # down the riser
+    # the body's up follows 10 frames late, as it turns over the edge
+    up = np.roll(normals, 10, axis=0)
+    up[:10] = normals[0]
+    results = []
+    for nudge in (-1e-7, 0.0, 1e-7):
+        n = normals.copy()
+        n[90:97, 0] += nudge
+        results.append(metrics.up_alignment(up, n, 30, on_face=on_face))
+    assert all(r["transitions"] == [97] for r in results), [r["transitions"] for r in results]
+    assert max(r["worst"] for r in results) - min(r["worst"] for r in results) < 1e-4

@@ -146,13 +146,18 @@ def goal_reach(root: np.ndarray, goal, radius: float) -> dict:
 
 
 def up_alignment(up: np.ndarray, normals: np.ndarray, settle_frames: int,
-                 jump_degrees: float = 45.0, min_fraction: float = 0.25) -> dict:
+                 jump_degrees: float = 45.0, min_fraction: float = 0.25,
+                 on_face: np.ndarray | None = None) -> dict:
     """How well the body's up axis follows the surface under it.
 
     ``up`` (F, 3) is the body's up axis and ``normals`` (F, 3) the normal of the surface point
     nearest to the body at each frame. The angle between them is taken per frame. A transition
-    is a frame where that normal turns by more than ``jump_degrees`` from the previous frame (the
-    body moved onto another surface: a wall, a riser, a ceiling). The take is cut into segments
+    is a frame where the surface's normal turns by more than ``jump_degrees`` from the previous
+    frame (the body moved onto another surface: a wall, a riser, a ceiling). With ``on_face``
+    (F,), whether the nearest point lies inside a face rather than on an edge or a corner, that
+    normal is the one of the last face the body was over: the mean normal over an edge between
+    faces 90 degrees apart lies exactly 45 degrees from both, and whether a turn onto or off it
+    counted would otherwise be down to rounding. The take is cut into segments
     at transitions; each segment's first ``settle_frames`` frames (the time the body is given to
     turn) are left out and the rest averaged. ``worst`` is the largest of those segment means;
     when fewer than ``min_fraction`` of the frames are left after settling (a body that keeps
@@ -165,7 +170,13 @@ def up_alignment(up: np.ndarray, normals: np.ndarray, settle_frames: int,
     up = up / np.maximum(np.linalg.norm(up, axis=1, keepdims=True), 1e-12)
     n = n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)
     angle = np.degrees(np.arccos(np.clip(np.sum(up * n, axis=1), -1.0, 1.0)))
-    turn = np.degrees(np.arccos(np.clip(np.sum(n[1:] * n[:-1], axis=1), -1.0, 1.0)))
+    faces = n.copy()
+    if on_face is not None:
+        # over an edge or a corner, the face the body was last over
+        for i in range(1, len(faces)):
+            if not on_face[i]:
+                faces[i] = faces[i - 1]
+    turn = np.degrees(np.arccos(np.clip(np.sum(faces[1:] * faces[:-1], axis=1), -1.0, 1.0)))
     transitions = (np.flatnonzero(turn > jump_degrees) + 1).tolist()
     bounds = [0] + transitions + [len(angle)]
     means, used = [], 0
@@ -221,7 +232,8 @@ def scenario_checks(samples: dict, goal, arrive_radius: float, goal_tolerance: f
     (F, L, K), body_depths (F, P), root (F, 3), root_up (F, 3), root_distance (F,) (signed
     distance of the root to the nearest surface), root_normal (F, 3), rotations (F, B, 3, 3)
     (each bone relative to its parent, the root relative to the armature), bone_names (B,) and
-    leg_lengths (L,). Lengths in world units.
+    leg_lengths (L,), and optionally root_on_face (F,) (whether the root's nearest surface point
+    lies inside a face, see up_alignment). Lengths in world units.
     """
     lengths = np.asarray(samples["leg_lengths"], dtype=np.float64)
     q = walk_quality(samples["feet"], samples["foot_heights"], samples["foot_normals"],
@@ -257,7 +269,7 @@ def scenario_checks(samples: dict, goal, arrive_radius: float, goal_tolerance: f
                               f"height {rest_height * 1000:.1f} mm")
 
     align = up_alignment(samples["root_up"], samples["root_normal"],
-                         int(round(settle_seconds * fps)))
+                         int(round(settle_seconds * fps)), on_face=samples.get("root_on_face"))
     checks["upright"] = Check(align["worst"], 30.0, align["worst"] < 30.0, "deg",
                               f"mean {align['mean']:.1f} deg, {len(align['transitions'])} "
                               f"transitions, {align['frames_used']}/{frames} frames")
