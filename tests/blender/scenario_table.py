@@ -8,6 +8,13 @@ Python 3 that has no Blender, to rebuild the table from the JSON a run wrote:
 
 ``--update`` rewrites the OPEN set in test_scenarios.py (every failing check of the cells in the
 JSON becomes open, every passing one gates) and pastes the table into README.md.
+
+To compare two runs check by check (the JSON of the suite or of tests/blender/probe.py):
+
+    python3 tests/blender/scenario_table.py --compare BEFORE.json AFTER.json
+
+prints every check that passes in one and fails in the other, with both values, and the count of
+checks each run fails.
 """
 
 from __future__ import annotations
@@ -127,7 +134,34 @@ def update_readme(table: str, path: str = README) -> bool:
     return True
 
 
+def compare(before: list[dict], after: list[dict]) -> list[str]:
+    """The checks of the cells both runs measured that pass in one and fail in the other, one line
+    each, then a line with how many checks each run fails in those cells."""
+    old = {cell_id(r): r["checks"] for r in before}
+    new = {cell_id(r): r["checks"] for r in after}
+    both = [c for c in old if c in new]
+    lines = []
+    for cell in both:
+        for metric in METRICS:
+            a, b = old[cell][metric], new[cell][metric]
+            if a["passed"] != b["passed"]:
+                lines.append(f"{cell}-{metric}: {'pass' if a['passed'] else 'FAIL'} -> "
+                             f"{'pass' if b['passed'] else 'FAIL'} "
+                             f"({a['value']:.4g} -> {b['value']:.4g} {b['unit']})")
+    failing_before = sum(not old[c][m]["passed"] for c in both for m in METRICS)
+    failing_after = sum(not new[c][m]["passed"] for c in both for m in METRICS)
+    lines.append(f"{len(both)} cells in both: failing checks {failing_before} -> {failing_after}")
+    return lines
+
+
 def main(argv: list[str]) -> int:
+    if len(argv) == 3 and argv[0] == "--compare":
+        runs = []
+        for path in argv[1:]:
+            with open(path, encoding="utf-8") as f:
+                runs.append(json.load(f)["rows"])
+        print("\n".join(compare(*runs)))
+        return 0
     if not argv or argv[0].startswith("-"):
         print(__doc__)
         return 2

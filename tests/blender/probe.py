@@ -1,0 +1,224 @@
+"""Developer's probe for the scenario suite: bakes cells outside pytest and prints what a change
+did, for comparing a change against the code before it at several seeds. Runs inside Blender:
+
+    blender -b --factory-startup --python-exit-code 1 -P tests/blender/probe.py -- COMMAND ...
+
+Commands:
+
+- ``cells [--seed N] [--jobs J] [--out FILE] [CELL ...]``: bakes the cells (all 72 by default;
+  a cell is ``species-scene-scale``), J Blender processes at once (default 2), and prints one line
+  per cell (each check's value, ``!`` where it fails) and a summary line: failing checks, goals
+  reached, clean cells (no failing check), summed slip and depth (each cell's capped at 50 % of a
+  leg) and cells failing the rotation check. ``--out`` writes the rows as JSON, in the format of
+  out/scenarios.json, for ``scenario_table.py --compare``.
+- ``path CELL [--seed N] [--every K]``: every K frames (default 30) the body root, its up axis, the
+  normal of the surface nearest it and the angle between them, and every foot's height over the
+  surfaces (cm); then the cell's checks with their details.
+- ``slip CELL [--seed N]``: per leg, the contact run (frames) with the worst drift of a planted
+  foot, as the slip check measures it.
+
+The seed is the bake's (``SCUTTLE_SCENARIO_SEED`` of the suite, default 3). The rows are measured
+exactly as the suite measures them (test_scenarios.measure_cell).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(ROOT, "addon"))
+sys.path.insert(0, HERE)
+
+CAP = 50.0  # % of a leg: one cell's slip or depth counts at most this much in the sums
+
+
+def _measure(cell: str, seed: int, keep_samples: bool = False):
+    """Bakes and measures one cell with the suite's own code; with keep_samples also returns the
+    sampled take (helpers.measure_scenario's dictionary)."""
+    os.environ["SCUTTLE_SCENARIO_SEED"] = str(seed)
+    import test_scenarios as suite
+
+    suite.SEED = seed
+    species, scene, scale = cell.rsplit("-", 2)
+    got = {}
+    measure = suite.measure_scenario
+
+    def grab(*args, **kwargs):
+        got["samples"] = measure(*args, **kwargs)
+        return got["samples"]
+
+    suite.measure_scenario = grab
+    try:
+        row = suite.measure_cell(species, scene, int(scale))
+    finally:
+        suite.measure_scenario = measure
+    return (row, got["samples"]) if keep_samples else row
+
+
+def _line(row: dict) -> str:
+    import scenario_table
+
+    checks = row["checks"]
+    parts = [f"{m}={checks[m]['value']:.4g}{'' if checks[m]['passed'] else '!'}"
+             for m in scenario_table.METRICS]
+    return f"{scenario_table.cell_id(row)} " + " ".join(parts)
+
+
+def summary(rows: list[dict]) -> str:
+    """The summary line of a set of rows (see the module docstring)."""
+    failing = goals = clean = rotation = 0
+    slip = depth = 0.0
+    for row in rows:
+        checks = row["checks"]
+        fails = sum(not c["passed"] for c in checks.values())
+        failing += fails
+        clean += fails == 0
+        goals += checks["goal"]["passed"]
+        rotation += not checks["rotation"]["passed"]
+        slip += min(checks["slip"]["value"], CAP)
+        depth += min(checks["depth"]["value"], CAP)
+    return (f"cells {len(rows)}: failing checks {failing}, goals {goals}, clean {clean}, "
+            f"slip {slip:.0f}, depth {depth:.0f}, rotation failures {rotation}")
+
+
+def _all_cells() -> list[str]:
+    import test_scenarios as suite
+
+    return [f"{s}-{sc}-{k}" for s, sc, k in suite.cells()]
+
+
+def cells_command(args) -> int:
+    wanted = args.cells or _all_cells()
+    if args.part:
+        k, n = (int(v) for v in args.part.split("/"))
+        wanted = wanted[k::n]
+        rows = []
+        for cell in wanted:
+            rows.append(_measure(cell, args.seed))
+            print(_line(rows[-1]), flush=True)
+        with open(args.out, "w", encoding="utf-8") as f:
+            json.dump({"rows": rows}, f)
+        return 0
+    # the cells shared out among Blender processes, each writing its rows to a file
+    jobs = max(1, min(args.jobs, len(wanted)))
+    children, outs = [], []
+    with tempfile.TemporaryDirectory(prefix="scuttle_probe_") as tmp:
+        for k in range(jobs):
+            out = os.path.join(tmp, f"part{k}.json")
+            outs.append(out)
+            cmd = [bpy_binary(), "-b", "--factory-startup", "--python-exit-code", "1", "-P",
+                   os.path.abspath(__file__), "--", "cells", "--seed", str(args.seed),
+                   "--part", f"{k}/{jobs}", "--out", out] + list(wanted)
+            children.append(subprocess.Popen(cmd, stdout=subprocess.DEVNULL,
+                                             stderr=subprocess.DEVNULL))
+        for child in children:
+            child.communicate()
+            if child.returncode != 0:
+                print(f"probe.py: a part failed (exit {child.returncode})", file=sys.stderr)
+                return 1
+        rows = []
+        for out in outs:
+            with open(out, encoding="utf-8") as f:
+                rows += json.load(f)["rows"]
+    order = {cell: i for i, cell in enumerate(wanted)}
+    import scenario_table
+
+    rows.sort(key=lambda r: order[scenario_table.cell_id(r)])
+    for row in rows:
+        print(_line(row))
+    print(summary(rows))
+    if args.out:
+        with open(args.out, "w", encoding="utf-8") as f:
+            json.dump({"meta": {"seed": args.seed}, "rows": rows}, f, indent=1)
+    return 0
+
+
+def bpy_binary() -> str:
+    import bpy
+
+    return bpy.app.binary_path
+
+
+def path_command(args) -> int:
+    import numpy as np
+
+    row, s = _measure(args.cell, args.seed, keep_samples=True)
+    for i in range(0, len(s["frames"]), args.every):
+        r, u, n = s["root"][i], s["root_up"][i], s["root_normal"][i]
+        angle = float(np.degrees(np.arccos(np.clip(u @ n, -1.0, 1.0))))
+        feet = ",".join(f"{h * 100:.1f}" for h in s["foot_heights"][i])
+        print(f"frame {s['frames'][i]:5d} root ({r[0]:.3f}, {r[1]:.3f}, {r[2]:.3f}) "
+              f"up ({u[0]:.2f}, {u[1]:.2f}, {u[2]:.2f}) normal ({n[0]:.2f}, {n[1]:.2f}, "
+              f"{n[2]:.2f}) angle {angle:5.1f} feet {feet}")
+    for metric, check in row["checks"].items():
+        print(f"{metric}: {check['value']:.4g} {check['unit']} "
+              f"{'pass' if check['passed'] else 'FAIL'} ({check['detail']})")
+    return 0
+
+
+def slip_command(args) -> int:
+    import numpy as np
+    from scuttle.io import metrics
+
+    _, s = _measure(args.cell, args.seed, keep_samples=True)
+    lengths = s["leg_lengths"]
+    mask, _ = metrics.contact_mask(s["foot_heights"], lengths)
+    feet, normals, frames = s["feet"], s["foot_normals"], s["frames"]
+    for leg in range(feet.shape[1]):
+        worst, where = 0.0, None
+        for first, last in metrics.runs(mask[:, leg]):
+            # the slip check's interior frames of the run (metrics.tangential_slide)
+            a = first + 1 if first > 0 else first
+            b = last - 1 if last < len(feet) - 1 else last
+            if b <= a:
+                continue
+            pts = feet[a:b + 1, leg]
+            n = normals[a:b + 1, leg].mean(axis=0)
+            n /= max(np.linalg.norm(n), 1e-12)
+            d = pts - pts[(b - a) // 2]
+            d -= np.outer(d @ n, n)
+            drift = float(np.linalg.norm(d, axis=1).max())
+            if drift > worst:
+                worst, where = drift, (frames[first], frames[last])
+        span = f"frames {where[0]}-{where[1]}" if where else "no contact run"
+        print(f"leg {leg}: {worst / lengths[leg] * 100:.2f} % of the leg, {span}")
+    return 0
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(prog="probe.py")
+    sub = parser.add_subparsers(dest="command", required=True)
+    cells = sub.add_parser("cells")
+    cells.add_argument("cells", nargs="*")
+    cells.add_argument("--seed", type=int, default=3)
+    cells.add_argument("--jobs", type=int, default=2)
+    cells.add_argument("--out")
+    cells.add_argument("--part", help=argparse.SUPPRESS)
+    for name in ("path", "slip"):
+        one = sub.add_parser(name)
+        one.add_argument("cell")
+        one.add_argument("--seed", type=int, default=3)
+        if name == "path":
+            one.add_argument("--every", type=int, default=30)
+    args = parser.parse_args(argv)
+    from scuttle.io import extension
+
+    extension.load()
+    unknown = [c for c in getattr(args, "cells", None) or [] if c not in _all_cells()]
+    if getattr(args, "cell", None) and args.cell not in _all_cells():
+        unknown.append(args.cell)
+    if unknown:
+        print(f"probe.py: no such cell: {unknown[0]} (cells are species-scene-scale, e.g. "
+              "huntsman-wall-1)", file=sys.stderr)
+        return 2
+    return {"cells": cells_command, "path": path_command, "slip": slip_command}[args.command](args)
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []))
