@@ -2082,9 +2082,13 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         bring_out(c, env, i, &parent_pos, &parent_rot, target, clearance, angles, &result);
     }
     /* a planted leg held only through a surface, or only by turning faster than a leg may while
-       it may not let go, holds the body back */
-    int too_fast = planted && !may_release && !c->legs[i].just_planted &&
-                   largest_turn(c, i, angles) > MAX_JOINT_STEP;
+       it may not let go, holds the body back; so does one that has just planted and could not
+       settle onto its foothold within that turn (a hind foot landing on a tread below while
+       the body moved on in the frame), rather than snap onto it. One settling, and the first
+       pose (which has nothing to turn from), are exempt */
+    int exempt = c->legs[i].just_planted && (c->legs[i].settling || !c->settled);
+    int too_fast =
+        planted && !may_release && !exempt && largest_turn(c, i, angles) > MAX_JOINT_STEP;
     c->legs[i].holds_back = cuts_through || too_fast;
     c->legs[i].unreachable =
         result.error > UNREACHABLE_SHARE * leg->info.length * c->scale || cuts_through;
