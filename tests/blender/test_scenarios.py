@@ -19,8 +19,9 @@ then read the cached measurement. Test ids are ``species-scene-scale-metric``, e
 - surface: the body root never gets farther than 3 rest heights from the nearest surface (rest
   height: the preset's initElev × scale);
 - upright: the angle between the body's up axis and the normal of the surface point nearest to
-  the body root, averaged over each stretch between transitions (a frame where that normal turns
-  by more than 45°) after 0.5 s × √scale of settling, is under 30° on the worst stretch;
+  the body root, averaged over each stretch between transitions (a frame where the normal of the
+  face the root is over turns by more than 45°; over an edge or a corner, the last face's counts)
+  after 0.5 s × √scale of settling, is under 30° on the worst stretch;
 - planted: at least half the feet are planted at every frame;
 - rotation: no bone turns by more than 30° between two frames (every bone relative to its
   parent, the root relative to the armature).
@@ -103,7 +104,6 @@ OPEN = {
     "cockroach-rubble-1-upright",
     "cockroach-rubble-10-depth",
     "cockroach-rubble-10-goal",
-    "cockroach-rubble-10-planted",
     "cockroach-rubble-10-slip",
     "cockroach-rubble-10-upright",
     "cockroach-stairs-1-depth",
@@ -165,7 +165,7 @@ OPEN = {
     "huntsman-rubble-10-depth",
     "huntsman-rubble-10-goal",
     "huntsman-rubble-10-slip",
-    "huntsman-stairs_down-1-rotation",
+    "huntsman-stairs_down-1-upright",
     "huntsman-torus_knot-1-goal",
     "huntsman-torus_knot-10-goal",
     "huntsman-torus_knot-10-slip",
