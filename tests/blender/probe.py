@@ -163,7 +163,6 @@ def path_command(args) -> int:
 
 
 def slip_command(args) -> int:
-    import numpy as np
     from scuttle.io import metrics
 
     _, s = _measure(args.cell, args.seed, keep_samples=True)
@@ -173,18 +172,8 @@ def slip_command(args) -> int:
     for leg in range(feet.shape[1]):
         worst, where = 0.0, None
         for first, last in metrics.runs(mask[:, leg]):
-            # the slip check's interior frames of the run (metrics.tangential_slide)
-            a = first + 1 if first > 0 else first
-            b = last - 1 if last < len(feet) - 1 else last
-            if b <= a:
-                continue
-            pts = feet[a:b + 1, leg]
-            n = normals[a:b + 1, leg].mean(axis=0)
-            n /= max(np.linalg.norm(n), 1e-12)
-            d = pts - pts[(b - a) // 2]
-            d -= np.outer(d @ n, n)
-            drift = float(np.linalg.norm(d, axis=1).max())
-            if drift > worst:
+            drift = metrics.run_drift(feet, normals, leg, first, last)
+            if drift is not None and drift > worst:
                 worst, where = drift, (frames[first], frames[last])
         span = f"frames {where[0]}-{where[1]}" if where else "no contact run"
         print(f"leg {leg}: {worst / lengths[leg] * 100:.2f} % of the leg, {span}")

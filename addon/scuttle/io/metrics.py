@@ -61,6 +61,23 @@ def contact_mask(heights: np.ndarray, leg_lengths: np.ndarray,
     return np.abs(h - offsets) <= tolerance, offsets
 
 
+def run_drift(feet: np.ndarray, normals: np.ndarray, leg: int, first: int,
+              last: int) -> float | None:
+    """The drift along the surface of leg's foot over the contact run of frames first..last (see
+    tangential_slide), or None for a run with no interior frames to measure."""
+    # interior frames only; a run that starts or ends the take keeps its end
+    a = first + 1 if first > 0 else first
+    b = last - 1 if last < len(feet) - 1 else last
+    if b <= a:
+        return None
+    pts = feet[a:b + 1, leg]
+    n = normals[a:b + 1, leg].mean(axis=0)
+    n /= max(np.linalg.norm(n), 1e-12)
+    d = pts - pts[(b - a) // 2]
+    d -= np.outer(d @ n, n)
+    return float(np.linalg.norm(d, axis=1).max())
+
+
 def tangential_slide(feet: np.ndarray, normals: np.ndarray,
                      mask: np.ndarray) -> tuple[np.ndarray, list[int]]:
     """Per leg, the largest drift of a planted foot along the surface within one contact run.
@@ -79,18 +96,9 @@ def tangential_slide(feet: np.ndarray, normals: np.ndarray,
         leg_runs = [r for r in runs(mask[:, leg]) if r[1] > r[0]]
         counts.append(len(leg_runs))
         for first, last in leg_runs:
-            # interior frames only (see above); a run that starts or ends the take keeps its end
-            a = first + 1 if first > 0 else first
-            b = last - 1 if last < len(feet) - 1 else last
-            if b <= a:
-                continue
-            pts = feet[a:b + 1, leg]
-            n = normals[a:b + 1, leg].mean(axis=0)
-            n /= max(np.linalg.norm(n), 1e-12)
-            centre = pts[(b - a) // 2]
-            d = pts - centre
-            d -= np.outer(d @ n, n)
-            worst[leg] = max(worst[leg], float(np.linalg.norm(d, axis=1).max()))
+            drift = run_drift(feet, normals, leg, first, last)
+            if drift is not None:
+                worst[leg] = max(worst[leg], drift)
     return worst, counts
 
 
@@ -170,12 +178,11 @@ def up_alignment(up: np.ndarray, normals: np.ndarray, settle_frames: int,
     up = up / np.maximum(np.linalg.norm(up, axis=1, keepdims=True), 1e-12)
     n = n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)
     angle = np.degrees(np.arccos(np.clip(np.sum(up * n, axis=1), -1.0, 1.0)))
-    faces = n.copy()
+    faces = n
     if on_face is not None:
         # over an edge or a corner, the face the body was last over
-        for i in range(1, len(faces)):
-            if not on_face[i]:
-                faces[i] = faces[i - 1]
+        last_face = np.maximum.accumulate(np.where(on_face, np.arange(len(n)), 0))
+        faces = n[last_face]
     turn = np.degrees(np.arccos(np.clip(np.sum(faces[1:] * faces[:-1], axis=1), -1.0, 1.0)))
     transitions = (np.flatnonzero(turn > jump_degrees) + 1).tolist()
     bounds = [0] + transitions + [len(angle)]
