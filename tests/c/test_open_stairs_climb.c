@@ -1,0 +1,113 @@
+/* Scenario: a cockroach (rest height 7 mm) and a tarantula (14 mm) climb the staircase, whose
+   5 cm risers are seven and four times their heights: each riser is a wall with a convex edge
+   at its top. Within 20 s at 60 Hz each must have come over two risers (its body past the
+   second step's riser by a body length, above its tread), for each of four seeds. Measured from
+   the step outputs (root position) and the body state (pitch). Open: the cockroach stalls
+   pitched over a riser's top edge, its front feet unable to reach the tread; the tarantula
+   stalls at the foot of the first riser, pitched 45 degrees with its back over the floor and
+   its front feet on the riser's top few millimetres (the pitch each ends with is printed). */
+#include <math.h>
+#include <stdio.h>
+
+#include "scenes.h"
+#include "testing.h"
+
+#define FRAMES 1200
+#define SEEDS 4
+#define STEPS_NEEDED 2
+
+/* a species on the stairs: its rig and the body length its root must clear a riser by */
+typedef struct climber {
+    const char *species;
+    double body_length;
+} climber;
+
+/* the steps the root has come over: past a step's riser by a body length, above its tread */
+static int steps_climbed(double x, double z, double body_length)
+{
+    int steps = 0;
+    for (int k = 0; k < STAIRS_STEPS; k++)
+        if (x > STAIRS_START + k * STAIRS_TREAD + body_length && z > (k + 1) * STAIRS_RISER)
+            steps = k + 1;
+    return steps;
+}
+
+/* the body's pitch up from the world's horizontal, degrees: the angle its forward axis (the
+   body frame's x) makes with the floor's plane */
+static double pitch_deg(sc_quat q)
+{
+    double fz = 2 * (q.x * q.z - q.w * q.y);
+    return asin(fmax(-1.0, fmin(1.0, fz))) * 180.0 / M_PI;
+}
+
+/* the most steps the creature of seed comes over in FRAMES frames, with the farthest root x and
+   the pitch at the end; -1 on an error */
+static int climb(const sc_model *model, const climber *who, int seed, double *farthest,
+                 double *final_pitch)
+{
+    test_mesh mesh = test_stairs();
+    sc_world *world = test_world(&mesh, 4);
+    test_mesh_free(&mesh);
+    if (!world)
+        return -1;
+    char err[512];
+    int id = -1, most = 0;
+    sc_creature_def def = sc_default_creature_def();
+    def.position = (sc_vec3){STAIRS_START - 0.15, 0, 0};
+    def.seed = (uint64_t)seed;
+    sc_vec3 goal = {STAIRS_START + 1.0, 0, test_stairs_height(STAIRS_START + 1.0)};
+    sc_steering steer = {SC_STEER_GOAL, {0, 0, 0}, goal, 0.0, 0.03};
+    if (sc_world_add_creature(world, model, &def, &id, err, sizeof err) != SC_OK ||
+        sc_world_set_steering(world, id, &steer, err, sizeof err) != SC_OK) {
+        fprintf(stderr, "%s: %s\n", who->species, err);
+        sc_world_free(world);
+        return -1;
+    }
+    sc_creature_output out = {0};
+    *farthest = -1e9;
+    for (int f = 0; f < FRAMES; f++) {
+        if (sc_world_step(world, 1.0 / 60.0, err, sizeof err) != SC_OK) {
+            fprintf(stderr, "%s seed %d, frame %d: %s\n", who->species, seed, f, err);
+            most = -1;
+            break;
+        }
+        sc_world_read_creature(world, id, &out);
+        double x = out.root_position[0], z = out.root_position[2];
+        if (!isfinite(x) || !isfinite(z)) {
+            fprintf(stderr, "%s seed %d, frame %d: a non-finite root\n", who->species, seed, f);
+            most = -1;
+            break;
+        }
+        *farthest = fmax(*farthest, x);
+        int steps = steps_climbed(x, z, who->body_length);
+        if (steps > most)
+            most = steps;
+    }
+    sc_body_state body;
+    *final_pitch = sc_world_body_state(world, id, &body) == SC_OK ? pitch_deg(body.rotation) : NAN;
+    sc_world_free(world);
+    return most;
+}
+
+int main(void)
+{
+    const climber climbers[] = {{"cockroach", 0.03}, {"tarantula", 0.05}};
+    for (size_t k = 0; k < sizeof climbers / sizeof climbers[0]; k++) {
+        const climber *who = &climbers[k];
+        sc_model *model = test_load_model(who->species);
+        CHECKF(model != NULL, "%s: the rig or preset did not load", who->species);
+        if (!model)
+            continue;
+        for (int seed = 1; seed <= SEEDS; seed++) {
+            double farthest = 0, pitch = 0;
+            int steps = climb(model, who, seed, &farthest, &pitch);
+            printf("%s stairs, seed %d: %d steps climbed in %.0f s, farthest root x %.3f m, "
+                   "pitch at the end %.0f deg\n",
+                   who->species, seed, steps, FRAMES / 60.0, farthest, pitch);
+            CHECKF(steps >= STEPS_NEEDED, "%s seed %d: %d steps climbed, %d needed", who->species,
+                   seed, steps, STEPS_NEEDED);
+        }
+        sc_model_free(model);
+    }
+    return sc_test_finish("stairs climb");
+}
