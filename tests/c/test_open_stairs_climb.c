@@ -36,7 +36,7 @@ static int steps_climbed(double x, double z, double body_length)
    body frame's x) makes with the floor's plane */
 static double pitch_deg(sc_quat q)
 {
-    double fz = 2 * (q.x * q.z - q.w * q.y);
+    double fz = test_rotate(q, (sc_vec3){1, 0, 0}).z;
     return asin(fmax(-1.0, fmin(1.0, fz))) * 180.0 / M_PI;
 }
 
