@@ -44,7 +44,9 @@ int sc_reflex_search(sc_creature *c, const sc_creature_env *env, int leg_index, 
     sc_vec3 coxa = sc_creature_coxa_in_view(c, env, leg_index, position, rotation);
     double reach = 0.95 * leg->reach * c->scale;
     /* the nearest surface within the ring's radius (a wall or the face below an edge), then the
-       ground under the probe, looked for from a little above it */
+       ground under the probe, looked for from a little above it, then the nearest surface within
+       the leg's reach of the probe: a foot that went out over an edge ends its swing in the air,
+       farther from the face below the edge than the first rings reach */
     sc_vec3 hit, normal;
     double t;
     sc_vec3 from = v3_madd(probe, up, 0.3 * length);
@@ -62,6 +64,12 @@ int sc_reflex_search(sc_creature *c, const sc_creature_env *env, int leg_index, 
             *out_normal = normal;
             return 1;
         }
+    }
+    if (sc_query_nearest(env->query, probe, reach, &hit, &normal) &&
+        holdable(env, coxa, hit, normal, reach, margin)) {
+        *out_point = hit;
+        *out_normal = normal;
+        return 1;
     }
     return 0;
 }
