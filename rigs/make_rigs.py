@@ -38,7 +38,11 @@ metatarsus+tarsus ~27-32 %).
 Stance. The rest pose is the default stance: the body at a natural height, every foot tip exactly
 on the ground plane z = 0. For each leg the coxa and femur elevations are fixed per species; the
 tibia's declination t is solved (bisection) so that the tip lands on the ground, with the last
-segment's declination a + b * t.
+segment's declination a + b * t. The elevations leave every leg bent at rest, its foot 0.68-0.82
+of the leg's length from its coxa (spiders 0.78-0.82, the cockroach 0.68-0.79), with room to
+reach farther: the core resists extension past 0.85 of a leg's length. A cockroach femur raised
+only 25 degrees left its legs at 0.90-0.94, almost straight, and the core held it back on every
+stride (its top speed on flat ground was 61 % of MaxSpeed).
 """
 
 import math
@@ -224,7 +228,7 @@ SPECIES = [
         "body_height": 7.0,
         "coxa_height": 5.5,
         "coxa_elev": -30.0,
-        "femur_elev": 25.0,
+        "femur_elev": 57.0,
         "last": (0.0, 0.5),
         "width": 10.0,
     },
