@@ -1,10 +1,12 @@
-/* Scenario: a tarantula (legs 5.6 cm, rest height 14 mm) walks over the 90 degree edge of a
-   table 0.3 m high onto its side face (paper §5.7: the body tips forward over the edge and the
-   strides follow the new heading). Its front legs cannot reach the side face under their coxae
-   while the body still stands on the top, so the body must lean out over the edge first. For
-   each of four seeds, within 15 s at 60 Hz: the body comes within 3 cm of a goal on the side
-   face, 15 cm below the edge, and ends with its up axis within 30 degrees of the face's normal.
-   Measured from the body state after each step. */
+/* Scenario: a tarantula (legs 5.6 cm, rest height 14 mm) and a cockroach (front legs 2.4 cm,
+   rest height 7 mm) walk over the 90 degree edge of a table 0.3 m high onto its side face (paper
+   §5.7: the body tips forward over the edge and the strides follow the new heading). The
+   tarantula's front legs cannot reach the side face under their coxae while the body still
+   stands on the top, so the body must lean out over the edge first; the cockroach's front feet
+   swing out into the air past the edge, 2 cm from the face, and must find it by the search
+   reflex. For each species and each of four seeds, within 15 s at 60 Hz: the body comes within
+   3 cm of a goal on the side face, 15 cm below the edge, and ends with its up axis within 30
+   degrees of the face's normal. Measured from the body state after each step. */
 #include <math.h>
 #include <stdio.h>
 
@@ -25,8 +27,8 @@ typedef struct edge_run {
     int failed;      /* a step failed or an output was not finite */
 } edge_run;
 
-/* the tarantula of seed walking from the table's top toward the goal on its +x face */
-static edge_run over_edge(const sc_model *tarantula, int seed)
+/* the creature of seed walking from the table's top toward the goal on its +x face */
+static edge_run over_edge(const sc_model *creature, int seed)
 {
     edge_run run = {1e9, 180.0, -1, 0};
     test_mesh mesh = test_flat_ground(2.0);
@@ -45,7 +47,7 @@ static edge_run over_edge(const sc_model *tarantula, int seed)
     def.seed = (uint64_t)seed;
     sc_vec3 goal = {TABLE_HALF, 0, 0.5 * TABLE_TOP};
     sc_steering steer = {SC_STEER_GOAL, {0, 0, 0}, goal, 0.0, 0.02};
-    if (sc_world_add_creature(world, tarantula, &def, &id, err, sizeof err) != SC_OK ||
+    if (sc_world_add_creature(world, creature, &def, &id, err, sizeof err) != SC_OK ||
         sc_world_set_steering(world, id, &steer, err, sizeof err) != SC_OK) {
         fprintf(stderr, "%s\n", err);
         sc_world_free(world);
@@ -80,21 +82,24 @@ static edge_run over_edge(const sc_model *tarantula, int seed)
 
 int main(void)
 {
-    sc_model *tarantula = test_load_model("tarantula");
-    CHECK(tarantula != NULL);
-    if (!tarantula)
-        return sc_test_finish("tarantula table edge");
-    for (int seed = 1; seed <= SEEDS; seed++) {
-        edge_run run = over_edge(tarantula, seed);
-        printf("tarantula table edge, seed %d: goal reached at frame %d, closest %.3f m, final up "
-               "%.1f deg from the side face's normal\n",
-               seed, run.reached, run.closest, run.up_angle);
-        CHECKF(!run.failed, "seed %d: the walk failed", seed);
-        CHECKF(run.closest < GOAL_REACHED, "seed %d: closest to the goal %.3f m, %.3f needed", seed,
-               run.closest, GOAL_REACHED);
-        CHECKF(run.up_angle < UP_TOLERANCE_DEG, "seed %d: final up %.1f deg off the side face",
-               seed, run.up_angle);
+    static const char *const species[] = {"tarantula", "cockroach"};
+    for (int k = 0; k < 2; k++) {
+        sc_model *model = test_load_model(species[k]);
+        CHECK(model != NULL);
+        if (!model)
+            continue;
+        for (int seed = 1; seed <= SEEDS; seed++) {
+            edge_run run = over_edge(model, seed);
+            printf("%s table edge, seed %d: goal reached at frame %d, closest %.3f m, final up "
+                   "%.1f deg from the side face's normal\n",
+                   species[k], seed, run.reached, run.closest, run.up_angle);
+            CHECKF(!run.failed, "%s seed %d: the walk failed", species[k], seed);
+            CHECKF(run.closest < GOAL_REACHED, "%s seed %d: closest to the goal %.3f m, %.3f needed",
+                   species[k], seed, run.closest, GOAL_REACHED);
+            CHECKF(run.up_angle < UP_TOLERANCE_DEG, "%s seed %d: final up %.1f deg off the side face",
+                   species[k], seed, run.up_angle);
+        }
+        sc_model_free(model);
     }
-    sc_model_free(tarantula);
-    return sc_test_finish("tarantula table edge");
+    return sc_test_finish("table edge");
 }
