@@ -94,10 +94,12 @@ int main(void)
                    "%.1f deg from the side face's normal\n",
                    species[k], seed, run.reached, run.closest, run.up_angle);
             CHECKF(!run.failed, "%s seed %d: the walk failed", species[k], seed);
-            CHECKF(run.closest < GOAL_REACHED, "%s seed %d: closest to the goal %.3f m, %.3f needed",
-                   species[k], seed, run.closest, GOAL_REACHED);
-            CHECKF(run.up_angle < UP_TOLERANCE_DEG, "%s seed %d: final up %.1f deg off the side face",
-                   species[k], seed, run.up_angle);
+            CHECKF(run.closest < GOAL_REACHED,
+                   "%s seed %d: closest to the goal %.3f m, %.3f needed", species[k], seed,
+                   run.closest, GOAL_REACHED);
+            CHECKF(run.up_angle < UP_TOLERANCE_DEG,
+                   "%s seed %d: final up %.1f deg off the side face", species[k], seed,
+                   run.up_angle);
         }
         sc_model_free(model);
     }
