@@ -22,6 +22,21 @@ static int holdable(const sc_creature_env *env, sc_vec3 coxa, sc_vec3 point, sc_
                                                    distance - margin, &t, NULL);
 }
 
+/* the nearest surface within distance of probe, if the leg from coxa may hold it (holdable);
+   1 with its point and normal */
+static int nearest_holdable(const sc_creature_env *env, sc_vec3 probe, double distance,
+                            sc_vec3 coxa, double reach, double margin, sc_vec3 *out_point,
+                            sc_vec3 *out_normal)
+{
+    sc_vec3 hit, normal;
+    if (!sc_query_nearest(env->query, probe, distance, &hit, &normal) ||
+        !holdable(env, coxa, hit, normal, reach, margin))
+        return 0;
+    *out_point = hit;
+    *out_normal = normal;
+    return 1;
+}
+
 int sc_reflex_search(sc_creature *c, const sc_creature_env *env, int leg_index, sc_vec3 position,
                      sc_quat rotation, sc_vec3 *out_point, sc_vec3 *out_normal)
 {
@@ -47,31 +62,20 @@ int sc_reflex_search(sc_creature *c, const sc_creature_env *env, int leg_index, 
        ground under the probe, looked for from a little above it, then the nearest surface within
        the leg's reach of the probe: a foot that went out over an edge ends its swing in the air,
        farther from the face below the edge than the first rings reach */
-    sc_vec3 hit, normal;
-    double t;
-    sc_vec3 from = v3_madd(probe, up, 0.3 * length);
     double margin = 2 * c->foot_radius;
-    if (sc_query_nearest(env->query, probe, radius, &hit, &normal) &&
-        holdable(env, coxa, hit, normal, reach, margin)) {
-        *out_point = hit;
-        *out_normal = normal;
+    if (nearest_holdable(env, probe, radius, coxa, reach, margin, out_point, out_normal))
         return 1;
-    }
+    sc_vec3 from = v3_madd(probe, up, 0.3 * length), normal;
+    double t;
     if (sc_query_raycast(env->query, from, v3_scale(up, -1), 1.5 * length, &t, &normal)) {
-        hit = v3_madd(from, up, -t);
+        sc_vec3 hit = v3_madd(from, up, -t);
         if (holdable(env, coxa, hit, normal, reach, margin)) {
             *out_point = hit;
             *out_normal = normal;
             return 1;
         }
     }
-    if (sc_query_nearest(env->query, probe, reach, &hit, &normal) &&
-        holdable(env, coxa, hit, normal, reach, margin)) {
-        *out_point = hit;
-        *out_normal = normal;
-        return 1;
-    }
-    return 0;
+    return nearest_holdable(env, probe, reach, coxa, reach, margin, out_point, out_normal);
 }
 
 int sc_reflex_stance(const sc_creature *c, int leg_index, sc_vec3 position, sc_quat rotation)
