@@ -720,10 +720,13 @@ static void take_off(const sc_creature_env *env, sc_leg_sim *sim, int hopping)
     sc_physics_set_held(env->physics, sim->body, 0);
 }
 
-/* whether an anchored foot lags its rest place by more than its stride (limb integrity). A foot
-   on a face turned more than BENT_COS from the body's (below an edge the body leans over, on a
-   riser), in view of its coxa, whose leg reaches no farther than at rest lags only because the
-   surfaces turn: the leg is bent there, not stretched, and the body may walk on over it */
+/* whether an anchored foot lags its rest place by more than its stride (limb integrity): behind
+   it against the way the body walks, or out past it away from the body. A foot ahead of its rest
+   place, or nearer the body (planted inward, down the side of a tube the body walks along), does
+   not lag. A foot on a face turned more than BENT_COS from the body's (below an edge the body
+   leans over, on a riser), in view of its coxa, whose leg reaches no farther than at rest lags
+   only because the surfaces turn: the leg is bent there, not stretched, and the body may walk on
+   over it */
 static int trailing(const sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 position,
                     sc_quat rotation)
 {
@@ -731,8 +734,13 @@ static int trailing(const sc_creature *c, const sc_creature_env *env, int leg, s
     const sc_leg_sim *sim = &c->legs[leg];
     sc_vec3 up = quat_rotate(rotation, v3(0, 0, 1));
     sc_vec3 rest = v3_add(position, quat_rotate(rotation, v3_scale(ml->rest_foot_body, c->scale)));
-    sc_vec3 lag = v3_reject(v3_sub(sim->contact, rest), up);
-    if (v3_len(lag) <= 0.8 * c->model->attributes.legs[leg].max_stride * c->scale)
+    sc_vec3 forward = quat_rotate(rotation, v3(1, 0, 0));
+    sc_vec3 way = v3_norm_or(v3_reject(c->heading, up), forward);
+    sc_vec3 side = v3_norm(v3_reject(v3_reject(v3_sub(rest, position), up), way));
+    /* the lag behind and outward; ahead and inward count for nothing */
+    sc_vec3 d = v3_sub(sim->contact, rest);
+    double behind = fmax(0.0, -v3_dot(d, way)), outward = fmax(0.0, v3_dot(d, side));
+    if (hypot(behind, outward) <= 0.8 * c->model->attributes.legs[leg].max_stride * c->scale)
         return 0;
     /* the bent leg's exemption, whose rays are cast only for a foot that lags */
     if (v3_dot(sim->normal, up) >= BENT_COS)

@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xa4a59c826fb1d467ULL},
-    {"Clang-Debug", 0xa4a59c826fb1d467ULL},
+    {"GNU-Release", 0x4bcd9d4bd0dadf9aULL},
+    {"Clang-Debug", 0x4bcd9d4bd0dadf9aULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
