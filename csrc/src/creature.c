@@ -36,6 +36,8 @@
 #define STRETCH_LIMIT 0.92
 /* ... or folded under the body closer than this share */
 #define CRAMP_LIMIT 0.4
+/* a swinging foot is asked no nearer its coxa than this share of the leg's reach */
+#define FOLD_SHARE 0.5
 /* a foot trailing on a face turned farther than this (cosine) from the body's counts as stretched
    only on a leg reaching farther than at rest */
 #define BENT_COS 0.866
@@ -1937,13 +1939,19 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
         target = v3_madd(sim->touch_point, sim->touch_normal, lift);
     }
     c->legs[i].settling = 0;
-    /* a swinging foot is only asked for what the leg can reach */
+    /* a foot in the air is only asked for what the leg can reach; a swinging one also no nearer
+       its coxa than FOLD_SHARE of the reach (a foot lifting beside a coxa that the body has
+       carried over it is asked out to where the folded leg can put it, not dragged up the face
+       behind it) */
     if (c->legs[i].state != SC_LEG_STANCE) {
         sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(leg->coxa_body, c->scale)));
         sc_vec3 out = v3_sub(target, coxa);
         double most = RESIST_SHARE * leg->reach * c->scale;
+        double least = FOLD_SHARE * leg->reach * c->scale;
         if (v3_len(out) > most)
             target = v3_madd(coxa, v3_norm(out), most);
+        else if (c->legs[i].state == SC_LEG_SWING && v3_len(out) < least)
+            target = v3_madd(coxa, v3_norm(out), least);
     }
     /* the knees stay above the surface the foot stands on, or is landing on (a swing's node
        resting on the foothold it struck), or else took off from */

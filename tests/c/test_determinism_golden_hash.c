@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x4bcd9d4bd0dadf9aULL},
-    {"Clang-Debug", 0x4bcd9d4bd0dadf9aULL},
+    {"GNU-Release", 0xbdc30ed71c14b54aULL},
+    {"Clang-Debug", 0xbdc30ed71c14b54aULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
