@@ -28,6 +28,13 @@
 /* a surface lies under a whisker when the way from it to the whisker is within this cosine of
    the body's up */
 #define UNDER_COS 0.7
+/* a concave corner ahead: the front whisker's surface lies ahead of it (the way from that
+   surface to the whisker within this cosine of backward), while a middle or back whisker's lies
+   behind it (the way to it within CORNER_BEHIND_COS of forward) and not square under it
+   (within CORNER_UNDER_COS of up) */
+#define CORNER_AHEAD_COS 0.5
+#define CORNER_BEHIND_COS 0.3
+#define CORNER_UNDER_COS 0.85
 /* the body looks this far ahead (seconds at scale 1) for a surface it is about to meet */
 #define LOOKAHEAD 0.1
 /* push regulator: time constant (s at scale 1) of the velocity tracking */
@@ -1097,9 +1104,9 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
     /* the whiskers query once a frame, a little farther than they feel; the substeps in between
        measure the gap to the tangent plane found then */
     int refresh = !c->whiskers_valid || c->whisker_age >= env->frame_dt - 1e-12;
+    sc_vec3 forward = quat_rotate(rotation, v3(1, 0, 0));
     for (int k = 0; k < 3; k++) {
-        sc_vec3 whisker =
-            v3_madd(position, quat_rotate(rotation, v3(1, 0, 0)), front + (back - front) * k / 2.0);
+        sc_vec3 whisker = v3_madd(position, forward, front + (back - front) * k / 2.0);
         whisker_contact *w = &c->whiskers[k];
         if (refresh) {
             sc_vec3 near_normal;
@@ -1122,6 +1129,13 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
            surface under it: the face below the edge lies ahead of the body, and drawing the
            body toward that face would hold it back from tipping over the edge */
         if (k == 0 && c->ahead_edge && spring < 0 && v3_dot(dir, up) < UNDER_COS)
+            spring = 0;
+        /* at a concave corner (a riser or a wall ahead), the middle and back whiskers do not
+           draw the body back toward the surface it is leaving behind them: that pull held the
+           body down on the tread while its front feet climbed the riser */
+        const whisker_contact *head = &c->whiskers[0];
+        if (k > 0 && spring < 0 && head->felt && v3_dot(head->dir, forward) < -CORNER_AHEAD_COS &&
+            v3_dot(dir, forward) > CORNER_BEHIND_COS && v3_dot(dir, up) < CORNER_UNDER_COS)
             spring = 0;
         double lift = spring - 2 * ELEVATION_ZETA * omega_e * v3_dot(velocity, dir);
         force = v3_madd(force, dir, c->mass * lift);

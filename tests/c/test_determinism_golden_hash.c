@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xbdc30ed71c14b54aULL},
-    {"Clang-Debug", 0xbdc30ed71c14b54aULL},
+    {"GNU-Release", 0x63273c99a5e7264eULL},
+    {"Clang-Debug", 0x63273c99a5e7264eULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
