@@ -2,10 +2,10 @@
    5 cm risers are seven and four times their heights: each riser is a wall with a convex edge
    at its top. Within 20 s at 60 Hz each must have come over two risers (its body past the
    second step's riser by a body length, above its tread), for each of four seeds. Measured from
-   the step outputs (root position) and the body state (pitch). Open: the cockroach stalls
-   pitched over a riser's top edge, its front feet unable to reach the tread; the tarantula
-   stalls at the foot of the first riser, pitched 45 degrees with its back over the floor and
-   its front feet on the riser's top few millimetres (the pitch each ends with is printed). */
+   the step outputs (root position) and the body state (pitch). Gating since session 27, when
+   both species came over 3-4 risers in every run (the tarantula had come over none while its
+   middle and back whiskers held its body down on the tread at the riser's foot); the pitch
+   each ends with is printed. */
 #include <math.h>
 #include <stdio.h>
 
