@@ -1105,6 +1105,7 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
        measure the gap to the tangent plane found then */
     int refresh = !c->whiskers_valid || c->whisker_age >= env->frame_dt - 1e-12;
     sc_vec3 forward = quat_rotate(rotation, v3(1, 0, 0));
+    const whisker_contact *head = &c->whiskers[0];
     for (int k = 0; k < 3; k++) {
         sc_vec3 whisker = v3_madd(position, forward, front + (back - front) * k / 2.0);
         whisker_contact *w = &c->whiskers[k];
@@ -1133,7 +1134,6 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
         /* at a concave corner (a riser or a wall ahead), the middle and back whiskers do not
            draw the body back toward the surface it is leaving behind them: that pull held the
            body down on the tread while its front feet climbed the riser */
-        const whisker_contact *head = &c->whiskers[0];
         if (k > 0 && spring < 0 && head->felt && v3_dot(head->dir, forward) < -CORNER_AHEAD_COS &&
             v3_dot(dir, forward) > CORNER_BEHIND_COS && v3_dot(dir, up) < CORNER_UNDER_COS)
             spring = 0;
@@ -1960,11 +1960,12 @@ static double solve_leg(sc_creature *c, const sc_creature_env *env, int i, sc_ve
     if (c->legs[i].state != SC_LEG_STANCE) {
         sc_vec3 coxa = v3_add(position, quat_rotate(rotation, v3_scale(leg->coxa_body, c->scale)));
         sc_vec3 out = v3_sub(target, coxa);
+        double span = v3_len(out);
         double most = RESIST_SHARE * leg->reach * c->scale;
         double least = FOLD_SHARE * leg->reach * c->scale;
-        if (v3_len(out) > most)
+        if (span > most)
             target = v3_madd(coxa, v3_norm(out), most);
-        else if (c->legs[i].state == SC_LEG_SWING && v3_len(out) < least)
+        else if (c->legs[i].state == SC_LEG_SWING && span < least)
             target = v3_madd(coxa, v3_norm(out), least);
     }
     /* the knees stay above the surface the foot stands on, or is landing on (a swing's node

@@ -83,7 +83,7 @@ static edge_run over_edge(const sc_model *creature, int seed)
 int main(void)
 {
     static const char *const species[] = {"tarantula", "cockroach"};
-    for (int k = 0; k < 2; k++) {
+    for (size_t k = 0; k < sizeof species / sizeof species[0]; k++) {
         sc_model *model = test_load_model(species[k]);
         CHECK(model != NULL);
         if (!model)
