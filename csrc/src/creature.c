@@ -2166,7 +2166,10 @@ void sc_creature_solve_pose(sc_creature *c, const sc_creature_env *env)
     int too_many = unholdable > 0 && unholdable > anchored_count(c) - (n + 1) / 2;
     int held = holding_back > 0 && c->held_back < HOLD_BACK_FRAMES;
     c->held_back = held ? c->held_back + 1 : 0;
-    if ((too_many || held) && c->settled) {
+    /* ... unless another creature pressed on it this frame: where it stood may be where the
+       other now is */
+    int pressed = sc_physics_take_pressed(env->physics, c->body);
+    if ((too_many || held) && c->settled && !pressed) {
         position = c->settled_position;
         rotation = c->settled_rotation;
         sc_physics_set_position(env->physics, c->body, position);

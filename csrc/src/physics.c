@@ -65,6 +65,7 @@ struct sc_physics {
     physics_node *nodes;       /* a target node's state, by handle */
     dGeomID *geoms;            /* a hull body's collision geom, NULL for target nodes */
     dGeomID *boxes;            /* a hull body's box for hull-vs-hull contacts, off by default */
+    uint8_t *pressed;          /* a hull body's box met another's since it was last asked */
     physics_hull *hulls;       /* one per body slot, used by hull bodies */
     unsigned long random_seed; /* this world's state of ODE's solver randomisation */
     int failed;                /* 1 once ODE failed inside a step: it is not stepped again */
@@ -128,12 +129,14 @@ sc_status sc_physics_create(sc_vec3 gravity, int max_bodies, sc_physics **out, c
     p->geoms = calloc((size_t)max_bodies, sizeof(dGeomID));
     p->hulls = calloc((size_t)max_bodies, sizeof(physics_hull));
     p->boxes = calloc((size_t)max_bodies, sizeof(dGeomID));
-    if (!p->bodies || !p->nodes || !p->geoms || !p->hulls || !p->boxes) {
+    p->pressed = calloc((size_t)max_bodies, sizeof(uint8_t));
+    if (!p->bodies || !p->nodes || !p->geoms || !p->hulls || !p->boxes || !p->pressed) {
         free(p->bodies);
         free(p->nodes);
         free(p->geoms);
         free(p->hulls);
         free(p->boxes);
+        free(p->pressed);
         free(p);
         return sc_fail(SC_ERR_NOMEM, err, err_len, "out of memory creating the physics world");
     }
@@ -384,12 +387,16 @@ static void near_callback(void *data, dGeomID a, dGeomID b)
     double bounce = fmax(p->restitution[ma], p->restitution[mb]);
     /* two creatures' hulls push apart firmly: their thin boxes would otherwise sink a
        millimetre into one another for a frame or two */
-    double erp = (dGeomGetCategoryBits(a) & CATEGORY_HULL_BOX) &&
-                         (dGeomGetCategoryBits(b) & CATEGORY_HULL_BOX)
-                     ? HULL_CONTACT_ERP
-                     : CONTACT_ERP;
+    int hulls_meet = (dGeomGetCategoryBits(a) & CATEGORY_HULL_BOX) &&
+                     (dGeomGetCategoryBits(b) & CATEGORY_HULL_BOX);
+    double erp = hulls_meet ? HULL_CONTACT_ERP : CONTACT_ERP;
     dContactGeom geoms[PHYSICS_CONTACTS_PER_PAIR];
     int n = dCollide(a, b, PHYSICS_CONTACTS_PER_PAIR, geoms, sizeof(dContactGeom));
+    /* two creatures pressing on each other: each hears of it (sc_physics_take_pressed) */
+    if (hulls_meet && n > 0)
+        for (int k = 0; k < p->body_count; k++)
+            if (p->boxes[k] == a || p->boxes[k] == b)
+                p->pressed[k] = 1;
     for (int i = 0; i < n; i++) {
         /* a degenerate contact (convex pairs can yield one) would poison the bodies' state */
         const dContactGeom *g = &geoms[i];
@@ -420,6 +427,13 @@ static void near_callback(void *data, dGeomID a, dGeomID b)
         dJointID j = dJointCreateContact(p->world, p->contacts, &contact);
         dJointAttach(j, ba, bb);
     }
+}
+
+int sc_physics_take_pressed(sc_physics *p, int body)
+{
+    int pressed = p->pressed[body];
+    p->pressed[body] = 0;
+    return pressed;
 }
 
 int sc_physics_step(sc_physics *p, double dt)
@@ -488,6 +502,7 @@ void sc_physics_free(sc_physics *p)
     free(p->geoms);
     free(p->hulls);
     free(p->boxes);
+    free(p->pressed);
     free(p);
 }
 

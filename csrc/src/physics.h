@@ -51,6 +51,9 @@ void sc_physics_add_torque(sc_physics *physics, int body, sc_vec3 torque);
 /* mean principal moment of inertia of a body, kg m^2 */
 double sc_physics_inertia(const sc_physics *physics, int body);
 
+/* whether hull body's box met another creature's since the last call (which clears it) */
+int sc_physics_take_pressed(sc_physics *physics, int body);
+
 /* collides hulls with the environment and each other, then advances by dt; returns 0 (and keeps
    returning 0) once ODE has failed inside a step */
 int sc_physics_step(sc_physics *physics, double dt);
