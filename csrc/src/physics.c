@@ -242,6 +242,7 @@ int sc_physics_add_hull_body(sc_physics *p, double mass, sc_vec3 lo, sc_vec3 hi,
     dGeomSetCollideBits(box, CATEGORY_HULL_BOX);
     dGeomDisable(box);
     p->boxes[handle] = box;
+    dBodySetData(b, &p->pressed[handle]);
     dBodySetPosition(b, position.x, position.y, position.z);
     dQuaternion q = {rotation.w, rotation.x, rotation.y, rotation.z};
     dBodySetQuaternion(b, q);
@@ -387,16 +388,20 @@ static void near_callback(void *data, dGeomID a, dGeomID b)
     double bounce = fmax(p->restitution[ma], p->restitution[mb]);
     /* two creatures' hulls push apart firmly: their thin boxes would otherwise sink a
        millimetre into one another for a frame or two */
-    int hulls_meet = (dGeomGetCategoryBits(a) & CATEGORY_HULL_BOX) &&
-                     (dGeomGetCategoryBits(b) & CATEGORY_HULL_BOX);
-    double erp = hulls_meet ? HULL_CONTACT_ERP : CONTACT_ERP;
+    double erp = (dGeomGetCategoryBits(a) & CATEGORY_HULL_BOX) &&
+                         (dGeomGetCategoryBits(b) & CATEGORY_HULL_BOX)
+                     ? HULL_CONTACT_ERP
+                     : CONTACT_ERP;
     dContactGeom geoms[PHYSICS_CONTACTS_PER_PAIR];
     int n = dCollide(a, b, PHYSICS_CONTACTS_PER_PAIR, geoms, sizeof(dContactGeom));
-    /* two creatures pressing on each other: each hears of it (sc_physics_take_pressed) */
-    if (hulls_meet && n > 0)
-        for (int k = 0; k < p->body_count; k++)
-            if (p->boxes[k] == a || p->boxes[k] == b)
-                p->pressed[k] = 1;
+    /* two creatures pressing on each other: each hears of it (sc_physics_take_pressed; a hull
+       body's data is its pressed flag). Only two creature boxes: the scene's meshes and the
+       props keep ODE's default category, every bit set */
+    if (n > 0 && dGeomGetCategoryBits(a) == CATEGORY_HULL_BOX &&
+        dGeomGetCategoryBits(b) == CATEGORY_HULL_BOX) {
+        *(uint8_t *)dBodyGetData(ba) = 1;
+        *(uint8_t *)dBodyGetData(bb) = 1;
+    }
     for (int i = 0; i < n; i++) {
         /* a degenerate contact (convex pairs can yield one) would poison the bodies' state */
         const dContactGeom *g = &geoms[i];
