@@ -1,0 +1,101 @@
+/* Scenario: a cockroach (rest height 7 mm) and a tarantula (14 mm) walk down the staircase from
+   its top landing, each 5 cm riser a drop of seven and four times their heights over a convex
+   edge. Within 20 s at 60 Hz each must have come down STEPS_NEEDED risers (its root past a
+   riser's foot by a body length, below the riser's top), for each of four seeds. Measured from
+   the step outputs (root position); the farthest root x and the steps each run came down are
+   printed. */
+#include <math.h>
+#include <stdio.h>
+
+#include "scenes.h"
+#include "testing.h"
+
+#define FRAMES 1200
+#define SEEDS 4
+#define STEPS_NEEDED 2
+
+/* a species on the stairs: its rig and the body length its root must clear a riser by */
+typedef struct descender {
+    const char *species;
+    double body_length;
+} descender;
+
+/* the risers the root has come down: past a riser's foot by a body length, below its top */
+static int steps_descended(double x, double z, double body_length)
+{
+    int steps = 0;
+    for (int k = STAIRS_STEPS - 1; k >= 0; k--)
+        if (x < STAIRS_START + k * STAIRS_TREAD - body_length && z < (k + 1) * STAIRS_RISER)
+            steps = STAIRS_STEPS - k;
+    return steps;
+}
+
+/* the most risers the creature of seed comes down in FRAMES frames, with the least root x; -1
+   on an error */
+static int descend(const sc_model *model, const descender *who, int seed, double *least_x)
+{
+    test_mesh mesh = test_stairs();
+    sc_world *world = test_world(&mesh, 4);
+    test_mesh_free(&mesh);
+    if (!world)
+        return -1;
+    char err[512];
+    int id = -1, most = 0;
+    double top_x = STAIRS_START + (STAIRS_STEPS - 1) * STAIRS_TREAD;
+    sc_creature_def def = sc_default_creature_def();
+    def.position = (sc_vec3){top_x + 0.15, 0, STAIRS_STEPS * STAIRS_RISER};
+    def.heading_deg = 180.0;
+    def.seed = (uint64_t)seed;
+    sc_vec3 goal = {STAIRS_START - 0.2, 0, 0};
+    sc_steering steer = {SC_STEER_GOAL, {0, 0, 0}, goal, 0.0, 0.03};
+    if (sc_world_add_creature(world, model, &def, &id, err, sizeof err) != SC_OK ||
+        sc_world_set_steering(world, id, &steer, err, sizeof err) != SC_OK) {
+        fprintf(stderr, "%s: %s\n", who->species, err);
+        sc_world_free(world);
+        return -1;
+    }
+    sc_creature_output out = {0};
+    *least_x = 1e9;
+    for (int f = 0; f < FRAMES; f++) {
+        if (sc_world_step(world, 1.0 / 60.0, err, sizeof err) != SC_OK) {
+            fprintf(stderr, "%s seed %d, frame %d: %s\n", who->species, seed, f, err);
+            most = -1;
+            break;
+        }
+        sc_world_read_creature(world, id, &out);
+        double x = out.root_position[0], z = out.root_position[2];
+        if (!isfinite(x) || !isfinite(z)) {
+            fprintf(stderr, "%s seed %d, frame %d: a non-finite root\n", who->species, seed, f);
+            most = -1;
+            break;
+        }
+        *least_x = fmin(*least_x, x);
+        int steps = steps_descended(x, z, who->body_length);
+        if (steps > most)
+            most = steps;
+    }
+    sc_world_free(world);
+    return most;
+}
+
+int main(void)
+{
+    const descender descenders[] = {{"cockroach", 0.03}, {"tarantula", 0.05}};
+    for (size_t k = 0; k < sizeof descenders / sizeof descenders[0]; k++) {
+        const descender *who = &descenders[k];
+        sc_model *model = test_load_model(who->species);
+        CHECKF(model != NULL, "%s: the rig or preset did not load", who->species);
+        if (!model)
+            continue;
+        for (int seed = 1; seed <= SEEDS; seed++) {
+            double least_x = 0;
+            int steps = descend(model, who, seed, &least_x);
+            printf("%s down the stairs, seed %d: %d risers in %.0f s, least root x %.3f m\n",
+                   who->species, seed, steps, FRAMES / 60.0, least_x);
+            CHECKF(steps >= STEPS_NEEDED, "%s seed %d: %d risers came down, %d needed",
+                   who->species, seed, steps, STEPS_NEEDED);
+        }
+        sc_model_free(model);
+    }
+    return sc_test_finish("stairs descent");
+}
