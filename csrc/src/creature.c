@@ -119,9 +119,6 @@
 #define AHEAD_COS 0.7
 /* a foot that strikes a surface too steep to hold slides down it this long (s at scale 1) */
 #define SLIP_TIME 0.15
-/* a trailing foot's stride that comes down within this share of its longest stride of where it
-   began is futile */
-#define FUTILE_SHARE 0.25
 /* a searching foot farther than HOP_SHARE foot radii from the surface it found hops there, its
    path at least HOP_HEIGHT_SHARE of the leg's stride height high */
 #define HOP_SHARE 2.0
@@ -251,11 +248,6 @@ static void anchor(sc_creature *c, const sc_creature_env *env, int leg, sc_vec3 
     sc_leg_sim *sim = &c->legs[leg];
     sim->prop = -1;
     sim->slipping = 0;
-    /* a trailing foot's stride that came down where it began was futile */
-    sim->futile = sim->lifted_trailing &&
-                  v3_dist(point, sim->lifted_from) <
-                      FUTILE_SHARE * c->model->attributes.legs[leg].max_stride * c->scale;
-    sim->lifted_trailing = 0;
     if (env->surfaces.any) {
         /* on a moving prop the foot keeps its place in the prop's frame */
         int prop;
@@ -866,8 +858,6 @@ static void start_stride(sc_creature *c, const sc_creature_env *env, int leg, sc
         sim->duration = fmax(0.5 * sim->duration, bezier_length(sim) / pace);
     }
     sim->search_probe = 0;
-    sim->lifted_trailing = sim->trailing;
-    sim->lifted_from = sim->contact;
     take_off(env, sim, 0);
 }
 
@@ -1010,14 +1000,9 @@ void sc_creature_pre_step(sc_creature *c, const sc_creature_env *env, double dt)
             ((sim->flags & SC_FLAG_STRETCHED) ||
              (!walking && sc_reflex_stance(c, i, position, rotation))))
             sim->pending = 1;
-        /* limb integrity: a foot trailing far behind its rest place counts as stretched, unless
-           its last step to get out of that came down where it began: a leg whose foothold
-           ahead only the body's going on brings in reach (down a step the body is still
-           coming over) would otherwise step in place and hold the body back for good */
-        sim->trailing = sim->state == SC_LEG_STANCE && walking &&
-                        sc_reflex_stance(c, i, position, rotation) &&
-                        trailing(c, env, i, position, rotation);
-        if (sim->trailing && !sim->futile)
+        /* limb integrity: a foot trailing far behind its rest place counts as stretched */
+        if (sim->state == SC_LEG_STANCE && walking && sc_reflex_stance(c, i, position, rotation) &&
+            trailing(c, env, i, position, rotation))
             sim->flags |= SC_FLAG_STRETCHED;
         /* a leg lifts only if at least half stay anchored and, unless it is stretched, no
            neighbour is in the air */

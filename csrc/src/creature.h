@@ -26,12 +26,6 @@ typedef struct sc_leg_sim {
     sc_vec3 previous;  /* target centre before the current substep */
     int way_clear;     /* the substep's way from previous to clear_to was cast and met nothing */
     sc_vec3 clear_to;
-    /* limb integrity: a trailing foot's step that came down where it began */
-    int trailing;        /* planted, its foot trailing far behind its rest place this frame */
-    int lifted_trailing; /* the current stride began with the foot trailing */
-    sc_vec3 lifted_from; /* the contact the current stride began from */
-    int futile;          /* the last stride of a trailing foot came down where it began: its lag
-                            holds the body back no more until the foot plants elsewhere */
     /* the current stride */
     sc_stride_path path;
     sc_vec3 origin;        /* target centre at lift-off */

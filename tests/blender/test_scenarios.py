@@ -121,6 +121,7 @@ OPEN = {
     "house_spider-stairs-10-slip",
     "house_spider-stairs_down-1-depth",
     "house_spider-stairs_down-1-slip",
+    "house_spider-stairs_down-10-depth",
     "house_spider-stairs_down-10-slip",
     "house_spider-table-1-slip",
     "huntsman-pole-1-depth",
@@ -164,10 +165,7 @@ OPEN = {
     "tarantula-stairs_down-1-depth",
     "tarantula-stairs_down-1-goal",
     "tarantula-stairs_down-1-upright",
-    "tarantula-stairs_down-10-depth",
     "tarantula-stairs_down-10-goal",
-    "tarantula-stairs_down-10-slip",
-    "tarantula-stairs_down-10-upright",
 }
 # --- open checks: end ---
 

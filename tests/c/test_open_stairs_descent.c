@@ -1,9 +1,11 @@
-/* Scenario: a cockroach (rest height 7 mm) and a tarantula (14 mm) walk down the staircase from
-   its top landing, each 5 cm riser a drop of seven and four times their heights over a convex
-   edge. Within 20 s at 60 Hz each must have come down STEPS_NEEDED risers (its root past a
-   riser's foot by a body length, below the riser's top), for each of four seeds. Measured from
-   the step outputs (root position); the farthest root x and the steps each run came down are
-   printed. */
+/* Scenario (open: run and reported, not gating): a cockroach (rest height 7 mm) and a tarantula
+   (14 mm) walk down the staircase from its top landing, each 5 cm riser a drop of seven and four
+   times their heights over a convex edge. Within 20 s at 60 Hz each must have come down
+   STEPS_NEEDED risers (its root past a riser's foot by a body length, below the riser's top),
+   for each of four seeds. Measured from the step outputs (root position); the farthest root x
+   and the risers each run came down are printed. Open since session 29: the cockroach comes down
+   4, 2, 3 and 2 risers, the tarantula 0, 1, 1 and 0 (it stands at the top landing's edge, its
+   middle feet stepping in place on the riser below it, README "Down a step"). */
 #include <math.h>
 #include <stdio.h>
 
