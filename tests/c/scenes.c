@@ -173,6 +173,53 @@ sc_world *test_world(const test_mesh *mesh, int substeps)
     return world;
 }
 
+int test_stairs_track(const sc_model *model, const char *species, sc_vec3 start, double heading_deg,
+                      sc_vec3 goal, int seed, int frames, double *x, double *z,
+                      sc_quat *final_rotation)
+{
+    test_mesh mesh = test_stairs();
+    sc_world *world = test_world(&mesh, 4);
+    test_mesh_free(&mesh);
+    if (!world)
+        return -1;
+    char err[512];
+    int id = -1, status = 0;
+    sc_creature_def def = sc_default_creature_def();
+    def.position = start;
+    def.heading_deg = heading_deg;
+    def.seed = (uint64_t)seed;
+    sc_steering steer = {SC_STEER_GOAL, {0, 0, 0}, goal, 0.0, 0.03};
+    if (sc_world_add_creature(world, model, &def, &id, err, sizeof err) != SC_OK ||
+        sc_world_set_steering(world, id, &steer, err, sizeof err) != SC_OK) {
+        fprintf(stderr, "%s: %s\n", species, err);
+        sc_world_free(world);
+        return -1;
+    }
+    sc_creature_output out = {0};
+    for (int f = 0; f < frames; f++) {
+        if (sc_world_step(world, 1.0 / 60.0, err, sizeof err) != SC_OK) {
+            fprintf(stderr, "%s seed %d, frame %d: %s\n", species, seed, f, err);
+            status = -1;
+            break;
+        }
+        sc_world_read_creature(world, id, &out);
+        x[f] = out.root_position[0];
+        z[f] = out.root_position[2];
+        if (!isfinite(x[f]) || !isfinite(z[f])) {
+            fprintf(stderr, "%s seed %d, frame %d: a non-finite root\n", species, seed, f);
+            status = -1;
+            break;
+        }
+    }
+    if (final_rotation) {
+        sc_body_state body;
+        *final_rotation = sc_world_body_state(world, id, &body) == SC_OK ? body.rotation
+                                                                         : (sc_quat){NAN, 0, 0, 0};
+    }
+    sc_world_free(world);
+    return status;
+}
+
 uint64_t test_hash(uint64_t hash, const void *data, size_t size)
 {
     const unsigned char *bytes = data;

@@ -44,6 +44,14 @@ double test_stairs_height(double x);
 /** Depth of (x, z) below the staircase surface (0 when above or on it). */
 double test_stairs_depth(double x, double z);
 
+/** Walks model (seed, 60 Hz, 4 substeps) on the staircase from start at heading_deg toward goal
+    for frames frames, writing the root's x and z at every frame into x and z and, if
+    final_rotation is not NULL, the body's rotation at the end (w NaN if it cannot be read);
+    returns 0, or -1 (printed, naming species) on an error or a non-finite root. */
+int test_stairs_track(const sc_model *model, const char *species, sc_vec3 start, double heading_deg,
+                      sc_vec3 goal, int seed, int frames, double *x, double *z,
+                      sc_quat *final_rotation);
+
 /** Loads rigs/NAME.skeleton.xml and presets/NAME.json into a model; prints and returns NULL on
  * error. */
 sc_model *test_load_model(const char *name);

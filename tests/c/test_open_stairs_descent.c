@@ -36,47 +36,20 @@ static int steps_descended(double x, double z, double body_length)
    on an error */
 static int descend(const sc_model *model, const descender *who, int seed, double *least_x)
 {
-    test_mesh mesh = test_stairs();
-    sc_world *world = test_world(&mesh, 4);
-    test_mesh_free(&mesh);
-    if (!world)
-        return -1;
-    char err[512];
-    int id = -1, most = 0;
+    static double x[FRAMES], z[FRAMES];
     double top_x = STAIRS_START + (STAIRS_STEPS - 1) * STAIRS_TREAD;
-    sc_creature_def def = sc_default_creature_def();
-    def.position = (sc_vec3){top_x + 0.15, 0, STAIRS_STEPS * STAIRS_RISER};
-    def.heading_deg = 180.0;
-    def.seed = (uint64_t)seed;
+    sc_vec3 start = {top_x + 0.15, 0, STAIRS_STEPS * STAIRS_RISER};
     sc_vec3 goal = {STAIRS_START - 0.2, 0, 0};
-    sc_steering steer = {SC_STEER_GOAL, {0, 0, 0}, goal, 0.0, 0.03};
-    if (sc_world_add_creature(world, model, &def, &id, err, sizeof err) != SC_OK ||
-        sc_world_set_steering(world, id, &steer, err, sizeof err) != SC_OK) {
-        fprintf(stderr, "%s: %s\n", who->species, err);
-        sc_world_free(world);
+    if (test_stairs_track(model, who->species, start, 180.0, goal, seed, FRAMES, x, z, NULL) != 0)
         return -1;
-    }
-    sc_creature_output out = {0};
+    int most = 0;
     *least_x = 1e9;
     for (int f = 0; f < FRAMES; f++) {
-        if (sc_world_step(world, 1.0 / 60.0, err, sizeof err) != SC_OK) {
-            fprintf(stderr, "%s seed %d, frame %d: %s\n", who->species, seed, f, err);
-            most = -1;
-            break;
-        }
-        sc_world_read_creature(world, id, &out);
-        double x = out.root_position[0], z = out.root_position[2];
-        if (!isfinite(x) || !isfinite(z)) {
-            fprintf(stderr, "%s seed %d, frame %d: a non-finite root\n", who->species, seed, f);
-            most = -1;
-            break;
-        }
-        *least_x = fmin(*least_x, x);
-        int steps = steps_descended(x, z, who->body_length);
+        *least_x = fmin(*least_x, x[f]);
+        int steps = steps_descended(x[f], z[f], who->body_length);
         if (steps > most)
             most = steps;
     }
-    sc_world_free(world);
     return most;
 }
 

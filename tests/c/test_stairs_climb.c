@@ -45,47 +45,23 @@ static double pitch_deg(sc_quat q)
 static int climb(const sc_model *model, const climber *who, int seed, double *farthest,
                  double *final_pitch)
 {
-    test_mesh mesh = test_stairs();
-    sc_world *world = test_world(&mesh, 4);
-    test_mesh_free(&mesh);
-    if (!world)
-        return -1;
-    char err[512];
-    int id = -1, most = 0;
-    sc_creature_def def = sc_default_creature_def();
-    def.position = (sc_vec3){STAIRS_START - 0.15, 0, 0};
-    def.seed = (uint64_t)seed;
+    static double x[FRAMES], z[FRAMES];
+    sc_vec3 start = {STAIRS_START - 0.15, 0, 0};
     sc_vec3 goal = {STAIRS_START + 1.0, 0, test_stairs_height(STAIRS_START + 1.0)};
-    sc_steering steer = {SC_STEER_GOAL, {0, 0, 0}, goal, 0.0, 0.03};
-    if (sc_world_add_creature(world, model, &def, &id, err, sizeof err) != SC_OK ||
-        sc_world_set_steering(world, id, &steer, err, sizeof err) != SC_OK) {
-        fprintf(stderr, "%s: %s\n", who->species, err);
-        sc_world_free(world);
+    sc_quat rotation;
+    int status =
+        test_stairs_track(model, who->species, start, 0.0, goal, seed, FRAMES, x, z, &rotation);
+    *final_pitch = isnan(rotation.w) ? NAN : pitch_deg(rotation);
+    if (status != 0)
         return -1;
-    }
-    sc_creature_output out = {0};
+    int most = 0;
     *farthest = -1e9;
     for (int f = 0; f < FRAMES; f++) {
-        if (sc_world_step(world, 1.0 / 60.0, err, sizeof err) != SC_OK) {
-            fprintf(stderr, "%s seed %d, frame %d: %s\n", who->species, seed, f, err);
-            most = -1;
-            break;
-        }
-        sc_world_read_creature(world, id, &out);
-        double x = out.root_position[0], z = out.root_position[2];
-        if (!isfinite(x) || !isfinite(z)) {
-            fprintf(stderr, "%s seed %d, frame %d: a non-finite root\n", who->species, seed, f);
-            most = -1;
-            break;
-        }
-        *farthest = fmax(*farthest, x);
-        int steps = steps_climbed(x, z, who->body_length);
+        *farthest = fmax(*farthest, x[f]);
+        int steps = steps_climbed(x[f], z[f], who->body_length);
         if (steps > most)
             most = steps;
     }
-    sc_body_state body;
-    *final_pitch = sc_world_body_state(world, id, &body) == SC_OK ? pitch_deg(body.rotation) : NAN;
-    sc_world_free(world);
     return most;
 }
 
