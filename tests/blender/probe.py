@@ -15,7 +15,8 @@ Commands:
   normal of the surface nearest it and the angle between them, and every foot's height over the
   surfaces (cm); then the cell's checks with their details.
 - ``slip CELL [--seed N]``: per leg, the contact run (frames) with the worst drift of a planted
-  foot, as the slip check measures it.
+  foot, as the slip check measures it, and the core's leg states over that run (the frames the
+  foot was anchored, swinging or searching while the keyframes show it on the surface).
 
 The seed is the bake's (``SCUTTLE_SCENARIO_SEED`` of the suite, default 3). The rows are measured
 exactly as the suite measures them (test_scenarios.measure_cell).
@@ -163,9 +164,26 @@ def path_command(args) -> int:
 
 
 def slip_command(args) -> int:
+    import numpy as np
+    from scuttle.blender import bake
     from scuttle.io import metrics
 
-    _, s = _measure(args.cell, args.seed, keep_samples=True)
+    # keep the core's per-frame leg states of the bake (row 0 is the take's first frame)
+    kept = {}
+    simulate_group = bake.simulate_group
+
+    def keep(*a, **k):
+        sims = simulate_group(*a, **k)
+        kept["sim"] = sims[0]
+        return sims
+
+    bake.simulate_group = keep
+    try:
+        _, s = _measure(args.cell, args.seed, keep_samples=True)
+    finally:
+        bake.simulate_group = simulate_group
+    sim = kept["sim"]
+    states = sim.outputs["leg_states"]
     lengths = s["leg_lengths"]
     mask, _ = metrics.contact_mask(s["foot_heights"], lengths)
     feet, normals, frames = s["feet"], s["foot_normals"], s["frames"]
@@ -176,7 +194,13 @@ def slip_command(args) -> int:
             if drift is not None and drift > worst:
                 worst, where = drift, (frames[first], frames[last])
         span = f"frames {where[0]}-{where[1]}" if where else "no contact run"
-        print(f"leg {leg}: {worst / lengths[leg] * 100:.2f} % of the leg, {span}")
+        core = ""
+        if where:
+            rows = states[where[0] - int(sim.frames[0]):where[1] - int(sim.frames[0]) + 1, leg]
+            core = ", core: " + " ".join(
+                f"{name} {int(np.count_nonzero(rows == code))}"
+                for code, name in enumerate(("anchored", "swinging", "searching")))
+        print(f"leg {leg}: {worst / lengths[leg] * 100:.2f} % of the leg, {span}{core}")
     return 0
 
 
