@@ -16,7 +16,7 @@ Commands:
   surfaces (cm); then the cell's checks with their details.
 - ``slip CELL [--seed N]``: per leg, the contact run (frames) with the worst drift of a planted
   foot, as the slip check measures it, and the core's leg states over that run (the frames the
-  foot was anchored, swinging or searching while the keyframes show it on the surface).
+  foot was in stance, swinging or searching while the keyframes show it on the surface).
 
 The seed is the bake's (``SCUTTLE_SCENARIO_SEED`` of the suite, default 3). The rows are measured
 exactly as the suite measures them (test_scenarios.measure_cell).
@@ -166,7 +166,7 @@ def path_command(args) -> int:
 def slip_command(args) -> int:
     import numpy as np
     from scuttle.blender import bake
-    from scuttle.io import metrics
+    from scuttle.io import metrics, report
 
     # keep the core's per-frame leg states of the bake (row 0 is the take's first frame)
     kept = {}
@@ -197,9 +197,8 @@ def slip_command(args) -> int:
         core = ""
         if where:
             rows = states[where[0] - int(sim.frames[0]):where[1] - int(sim.frames[0]) + 1, leg]
-            core = ", core: " + " ".join(
-                f"{name} {int(np.count_nonzero(rows == code))}"
-                for code, name in enumerate(("anchored", "swinging", "searching")))
+            core = ", core: " + " ".join(f"{name} {int(np.count_nonzero(rows == code))}"
+                                         for code, name in report.LEG_STATE_NAMES.items())
         print(f"leg {leg}: {worst / lengths[leg] * 100:.2f} % of the leg, {span}{core}")
     return 0
 
