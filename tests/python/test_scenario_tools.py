@@ -1,4 +1,5 @@
-"""The scenario suite's bpy-free tools: scenario_table.compare and probe.summary, on made-up rows."""
+"""The scenario suite's bpy-free tools (scenario_table.compare, probe.summary and
+probe.compare_seeds) on made-up rows."""
 
 import importlib.util
 import pathlib
@@ -46,3 +47,26 @@ def test_summary_counts_goals_clean_cells_and_caps_each_cells_slip():
             _row("cockroach", "stairs", 1, failing=("slip", "rotation"), slip=80.0, depth=3.0)]
     assert probe.summary(rows) == ("cells 3: failing checks 3, goals 2, clean 1, slip 51, "
                                    "depth 3, rotation failures 1")
+
+
+def test_seed_path_puts_the_seed_before_the_extension_of_a_several_seed_run():
+    assert probe.seed_path("out/base.json", 5, [5]) == "out/base.json"
+    assert probe.seed_path("out/base.json", 5, [3, 5]) == "out/base.5.json"
+
+
+def test_compare_seeds_sums_the_seeds_and_lists_net_changes_and_goals():
+    before = {3: [_row("huntsman", "wall", 1, failing=("goal",)), _row("cockroach", "flat", 1)],
+              5: [_row("huntsman", "wall", 1), _row("cockroach", "flat", 1, failing=("slip",))]}
+    after = {3: [_row("huntsman", "wall", 1), _row("cockroach", "flat", 1, failing=("depth",))],
+             5: [_row("huntsman", "wall", 1, failing=("goal", "slip")),
+                 _row("cockroach", "flat", 1, failing=("slip", "depth"))],
+             # a seed only one run measured counts for nothing
+             7: [_row("huntsman", "wall", 1, failing=("goal",))]}
+    lines = probe.compare_seeds(before, after)
+    assert lines[0] == ("seeds 3, 5, 4 cells: failing checks 2 -> 5, goals 3 -> 3, clean 2 -> 1, "
+                        "slip 2 -> 2, depth 1 -> 1, rotation failures 0 -> 0")
+    assert lines[1] == ("failing per metric: goal 1 -> 1, slip 1 -> 2, depth 0 -> 2, "
+                        "surface 0 -> 0, upright 0 -> 0, planted 0 -> 0, rotation 0 -> 0")
+    assert lines[2] == "net change per cell: huntsman-wall-1 +1, cockroach-flat-1 +2"
+    assert lines[3] == ("goals: huntsman-wall-1 seed 3: reached (1 -> 1 m); "
+                        "huntsman-wall-1 seed 5: missed (1 -> 1 m)")
