@@ -106,7 +106,7 @@
 #define SETTLE_SHARE 2.0
 #define SETTLE_FRAMES 3
 /* the most frames in a row a planted leg holds the body back (solve_pose) */
-#define HOLD_BACK_FRAMES 6
+#define HOLD_BACK_FRAMES 3
 /* the fewest animation frames a swing spans */
 #define SWING_FRAMES 2
 /* the most a joint of a leg in the air turns in one frame, radians (the bone-rotation bound of

@@ -7,7 +7,7 @@
 /* the largest change of target up one anchoring may ask for, radians */
 #define MAX_TURN (SC_PI / 4)
 /* the weight of a surface ahead in the feet's normals, in front feet */
-#define AHEAD_WEIGHT 2.0
+#define AHEAD_WEIGHT 4.0
 /* the largest heading error the yaw torque acts on, radians: bounds the turning rate */
 #define MAX_YAW_PULL 0.3
 
@@ -89,8 +89,8 @@ void sc_orient_update(sc_creature *c, sc_vec3 position, sc_quat rotation)
     for (int i = 0; i < n; i++)
         if (c->legs[i].state == SC_LEG_STANCE)
             normals = v3_madd(normals, quat_rotate(inverse, c->legs[i].normal), weight[i]);
-    /* a surface across the way ahead leans the body toward it, as much as the front pair's
-       feet would when it is at the body */
+    /* a surface across the way ahead leans the body toward it, twice as much as the front
+       pair's feet would when it is at the body */
     if (c->ahead_share > 0)
         normals = v3_madd(normals, quat_rotate(inverse, c->ahead_normal),
                           AHEAD_WEIGHT * m->attributes.init_orient_bias * c->ahead_share);

@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0x63273c99a5e7264eULL},
-    {"Clang-Debug", 0x63273c99a5e7264eULL},
+    {"GNU-Release", 0xd64f723484e758beULL},
+    {"Clang-Debug", 0xd64f723484e758beULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
