@@ -5,7 +5,7 @@
 #include "vecmath.h"
 
 /* the largest change of target up one anchoring may ask for, radians */
-#define MAX_TURN (SC_PI / 4)
+#define MAX_TURN (SC_PI / 3)
 /* the weight of a surface ahead in the feet's normals, in front feet */
 #define AHEAD_WEIGHT 4.0
 /* the largest heading error the yaw torque acts on, radians: bounds the turning rate */

@@ -16,8 +16,8 @@ typedef struct golden {
     uint64_t hash;
 } golden;
 static const golden GOLDEN[] = {
-    {"GNU-Release", 0xd64f723484e758beULL},
-    {"Clang-Debug", 0xd64f723484e758beULL},
+    {"GNU-Release", 0xe777f9189c2b4b03ULL},
+    {"Clang-Debug", 0xe777f9189c2b4b03ULL},
 };
 
 static uint64_t run(const sc_model *model, uint64_t seed, int frames)
