@@ -94,12 +94,15 @@ def totals(rows: list[dict]) -> dict:
     return out
 
 
+def describe(label: str, t: dict) -> str:
+    """A summary line: label, then the numbers of totals (or of totals summed over seeds)."""
+    return (f"{label}: failing checks {t['failing']}, goals {t['goals']}, clean {t['clean']}, "
+            f"slip {t['slip']:.0f}, depth {t['depth']:.0f}, rotation failures {t['rotation']}")
+
+
 def summary(rows: list[dict]) -> str:
     """The summary line of a set of rows (see the module docstring)."""
-    t = totals(rows)
-    return (f"cells {t['cells']}: failing checks {t['failing']}, goals {t['goals']}, "
-            f"clean {t['clean']}, slip {t['slip']:.0f}, depth {t['depth']:.0f}, "
-            f"rotation failures {t['rotation']}")
+    return describe(f"cells {len(rows)}", totals(rows))
 
 
 def seed_path(path: str, seed: int, seeds: list[int]) -> str:
@@ -126,10 +129,8 @@ def compare_seeds(before: dict[int, list[dict]], after: dict[int, list[dict]]) -
     t_old = [totals([old[s][c] for c in both[s]]) for s in seeds]
     t_new = [totals([new[s][c] for c in both[s]]) for s in seeds]
 
-    def pair(key: str, digits: int = 0) -> str:
-        x = sum(t[key] for t in t_old)
-        y = sum(t[key] for t in t_new)
-        return f"{x:.{digits}f} -> {y:.{digits}f}"
+    def pair(key: str) -> str:
+        return f"{sum(t[key] for t in t_old):.0f} -> {sum(t[key] for t in t_new):.0f}"
 
     lines = [f"seeds {', '.join(map(str, seeds))}, {sum(len(both[s]) for s in seeds)} cells: "
              f"failing checks {pair('failing')}, goals {pair('goals')}, clean {pair('clean')}, "
@@ -144,8 +145,7 @@ def compare_seeds(before: dict[int, list[dict]], after: dict[int, list[dict]]) -
     for seed in seeds:
         for cell in both[seed]:
             a, b = old[seed][cell]["checks"], new[seed][cell]["checks"]
-            change = (sum(not v["passed"] for v in b.values()) -
-                      sum(not v["passed"] for v in a.values()))
+            change = totals([new[seed][cell]])["failing"] - totals([old[seed][cell]])["failing"]
             net[cell] = net.get(cell, 0) + change
             if a["goal"]["passed"] != b["goal"]["passed"]:
                 verdict = "reached" if b["goal"]["passed"] else "missed"
@@ -175,10 +175,8 @@ def cells_command(args) -> int:
             if rows is None:
                 return 1
             runs.append(totals(rows))
-        t = {k: sum(r[k] for r in runs) for k in runs[0]}
-        print(f"seeds {', '.join(map(str, seeds))}: failing checks {t['failing']}, "
-              f"goals {t['goals']}, clean {t['clean']}, slip {t['slip']:.0f}, "
-              f"depth {t['depth']:.0f}, rotation failures {t['rotation']}")
+        print(describe(f"seeds {', '.join(map(str, seeds))}",
+                       {k: sum(r[k] for r in runs) for k in runs[0]}))
         return 0
     return 0 if _cells_run(args, seeds[0], args.out) is not None else 1
 
